@@ -1,0 +1,358 @@
+// SPDX-License-Identifier: MIT
+#include "io/hexex.h"
+
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace hexquant {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+// Iterates non-blank lines and keeps the 1-based line number for messages.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) {}
+  bool next(std::string_view& line) {
+    while (pos_ < text_.size()) {
+      const std::size_t end = text_.find('\n', pos_);
+      const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
+      line = text_.substr(pos_, stop - pos_);
+      pos_ = stop + 1;
+      ++line_;
+      for (char c : line) {
+        if (!is_space(c)) return true;
+      }
+    }
+    line = {};
+    ++line_;  // the (virtual) line after the last one, for "found end of file"
+    at_end_ = true;
+    return false;
+  }
+  int line() const { return line_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  int line_ = 0;
+  bool at_end_ = false;
+};
+
+int split(std::string_view line, std::vector<std::string_view>& tokens) {
+  tokens.clear();
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && is_space(line[i])) ++i;
+    if (i >= line.size()) break;
+    std::size_t j = i;
+    while (j < line.size() && !is_space(line[j])) ++j;
+    tokens.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return static_cast<int>(tokens.size());
+}
+
+std::string quote(std::string_view t) {
+  std::string s(t.substr(0, 40));
+  if (t.size() > 40) s += "...";
+  return "'" + s + "'";
+}
+
+class Parser {
+ public:
+  Parser(std::string_view text, const std::string& name) : lines_(text), name_(name) {}
+
+  Result<HexexFile> run() {
+    HexexFile f;
+    f.source = name_;
+    int nv = 0, nt = 0;
+    if (!count("the number of vertices", nv)) return err_;
+    f.positions.resize(nv);
+    for (int v = 0; v < nv; ++v) {
+      if (!expect_line("vertex " + std::to_string(v + 1) + " of " + std::to_string(nv), 3, 3))
+        return err_;
+      for (int k = 0; k < 3; ++k) {
+        const ParseStatus s = parse_double(tok_[k], f.positions[v][k]);
+        if (s != ParseStatus::Ok) {
+          return fail("vertex " + std::to_string(v) + ": coordinate " + quote(tok_[k]) + " is " +
+                      (s == ParseStatus::NotFinite ? "not a finite number" : "not a number"));
+        }
+      }
+    }
+    if (!count("the number of tets", nt)) return err_;
+    f.tets.resize(nt);
+    f.params.resize(4 * static_cast<std::size_t>(nt));
+    f.tet_lines.resize(nt);
+    for (int t = 0; t < nt; ++t) {
+      if (!expect_line("tet " + std::to_string(t + 1) + " of " + std::to_string(nt), 16, 16,
+                       "4 vertex indices and 12 parameters"))
+        return err_;
+      f.tet_lines[t] = lines_.line();
+      for (int i = 0; i < 4; ++i) {
+        if (!index(tok_[i], nv, "vertex index", f.tets[t][i])) return err_;
+        for (int j = 0; j < i; ++j) {
+          if (f.tets[t][j] == f.tets[t][i]) {
+            return fail("tet " + std::to_string(t) + " repeats vertex " +
+                        std::to_string(f.tets[t][i]));
+          }
+        }
+      }
+      for (int k = 0; k < 12; ++k) {
+        const std::string_view tk = tok_[4 + k];
+        const ParseStatus s = parse_rational(tk, f.params[4 * t + k / 3][k % 3]);
+        if (s != ParseStatus::Ok) {
+          return fail("tet " + std::to_string(t) + ": parameter " + quote(tk) + ": " +
+                      to_string(s));
+        }
+        if (tk.find('/') != std::string_view::npos) f.rational_tokens = true;
+      }
+    }
+    // Optional sections: a single count starts the walls, three counts the features.
+    std::string_view line;
+    if (!lines_.next(line)) return f;
+    int n = split(line, tok_);
+    if (n == 1) {
+      int nw = 0;
+      if (!parse_count(tok_[0], "the number of wall facets", nw)) return err_;
+      f.has_walls = true;
+      f.walls.resize(nw);
+      f.wall_lines.resize(nw);
+      for (int w = 0; w < nw; ++w) {
+        if (!expect_line("wall facet " + std::to_string(w + 1) + " of " + std::to_string(nw), 4, 4,
+                         "3 vertex indices and a distance"))
+          return err_;
+        f.wall_lines[w] = lines_.line();
+        if (!triple(nv, "wall facet", f.walls[w].vertices)) return err_;
+        if (parse_double(tok_[3], f.walls[w].distance) != ParseStatus::Ok)
+          return fail("wall facet distance " + quote(tok_[3]) + " is not a finite number");
+      }
+      if (!lines_.next(line)) return f;
+      n = split(line, tok_);
+    }
+    if (n != 3) {
+      return fail(std::string("expected ") + (f.has_walls ? "" : "the number of wall facets or ") +
+                  "the feature counts 'FV FE FF', found " + std::to_string(n) + " tokens");
+    }
+    int nfv = 0, nfe = 0, nff = 0;
+    if (!parse_count(tok_[0], "the number of feature vertices", nfv) ||
+        !parse_count(tok_[1], "the number of feature edges", nfe) ||
+        !parse_count(tok_[2], "the number of feature faces", nff))
+      return err_;
+    f.has_features = true;
+    auto& fm = f.features;
+    fm.vertices.resize(nfv);
+    fm.edges.resize(nfe);
+    fm.faces.resize(nff);
+    f.feature_vertex_lines.resize(nfv);
+    f.feature_edge_lines.resize(nfe);
+    f.feature_face_lines.resize(nff);
+    for (int i = 0; i < nfv; ++i) {
+      if (!expect_line("feature vertex " + std::to_string(i + 1) + " of " + std::to_string(nfv),
+                       1, 1, "a vertex index"))
+        return err_;
+      f.feature_vertex_lines[i] = lines_.line();
+      if (!index(tok_[0], nv, "feature vertex", fm.vertices[i])) return err_;
+    }
+    for (int i = 0; i < nfe; ++i) {
+      if (!expect_line("feature edge " + std::to_string(i + 1) + " of " + std::to_string(nfe), 2,
+                       2, "2 vertex indices"))
+        return err_;
+      f.feature_edge_lines[i] = lines_.line();
+      if (!index(tok_[0], nv, "feature edge vertex", fm.edges[i][0]) ||
+          !index(tok_[1], nv, "feature edge vertex", fm.edges[i][1]))
+        return err_;
+      if (fm.edges[i][0] == fm.edges[i][1]) return fail("feature edge repeats its vertex");
+    }
+    for (int i = 0; i < nff; ++i) {
+      if (!expect_line("feature face " + std::to_string(i + 1) + " of " + std::to_string(nff), 3,
+                       3, "3 vertex indices"))
+        return err_;
+      f.feature_face_lines[i] = lines_.line();
+      if (!triple(nv, "feature face", fm.faces[i])) return err_;
+    }
+    if (lines_.next(line)) return fail("unexpected content after the feature section");
+    return f;
+  }
+
+ private:
+  Error fail(const std::string& what) {
+    err_ = make_error(ErrorCode::MalformedInput,
+                      name_ + ":" + std::to_string(lines_.line()) + ": " + what);
+    return err_;
+  }
+
+  bool parse_count(std::string_view t, const std::string& what, int& out) {
+    long long v = 0;
+    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (ec != std::errc() || ptr != t.data() + t.size() || v < 0 || v > 500000000) {
+      fail("expected " + what + " (a non-negative integer), found " + quote(t));
+      return false;
+    }
+    out = static_cast<int>(v);
+    return true;
+  }
+
+  bool count(const std::string& what, int& out) {
+    std::string_view line;
+    if (!lines_.next(line)) {
+      fail("expected " + what + ", found end of file");
+      return false;
+    }
+    const int n = split(line, tok_);
+    if (n != 1) {
+      fail("expected " + what + " alone on its line, found " + std::to_string(n) + " tokens");
+      return false;
+    }
+    return parse_count(tok_[0], what, out);
+  }
+
+  bool expect_line(const std::string& what, int min_tokens, int max_tokens,
+                   const std::string& content = "3 coordinates") {
+    std::string_view line;
+    if (!lines_.next(line)) {
+      fail("expected " + what + ", found end of file (the count announced more entries)");
+      return false;
+    }
+    const int n = split(line, tok_);
+    if (n < min_tokens || n > max_tokens) {
+      fail(what + ": expected " + content + ", found " + std::to_string(n) + " tokens");
+      return false;
+    }
+    return true;
+  }
+
+  bool index(std::string_view t, int n, const std::string& what, int& out) {
+    long long v = 0;
+    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (ec != std::errc() || ptr != t.data() + t.size()) {
+      fail(what + " " + quote(t) + " is not an integer");
+      return false;
+    }
+    if (v < 0 || v >= n) {
+      fail(what + " " + std::to_string(v) + " is out of range [0, " + std::to_string(n) + ")");
+      return false;
+    }
+    out = static_cast<int>(v);
+    return true;
+  }
+
+  bool triple(int nv, const std::string& what, std::array<int, 3>& out) {
+    for (int k = 0; k < 3; ++k) {
+      if (!index(tok_[k], nv, what + " vertex", out[k])) return false;
+    }
+    if (out[0] == out[1] || out[1] == out[2] || out[0] == out[2]) {
+      fail(what + " repeats a vertex");
+      return false;
+    }
+    return true;
+  }
+
+  LineReader lines_;
+  std::string name_;
+  std::vector<std::string_view> tok_;
+  Error err_;
+};
+
+void append_double(std::string& out, double d) {
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), d);  // shortest round-trip form
+  (void)ec;
+  out.append(buf, ptr);
+}
+
+}  // namespace
+
+Result<HexexFile> parse_hexex(std::string_view text, const std::string& name) {
+  return Parser(text, name).run();
+}
+
+Result<HexexFile> read_hexex(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return make_error(ErrorCode::Io, path + ": cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return make_error(ErrorCode::Io, path + ": read error");
+  const std::string text = std::move(ss).str();
+  return parse_hexex(text, path);
+}
+
+std::string format_hexex(const HexexFile& f, const HexexWriteOptions& options) {
+  std::string out;
+  out.reserve(f.tets.size() * (options.exact ? 400 : 250) + f.positions.size() * 64);
+  out += std::to_string(f.positions.size()) + "\n";
+  for (const Vec3d& p : f.positions) {
+    for (int k = 0; k < 3; ++k) {
+      if (k) out += ' ';
+      append_double(out, p[k]);
+    }
+    out += '\n';
+  }
+  out += std::to_string(f.tets.size()) + "\n";
+  for (std::size_t t = 0; t < f.tets.size(); ++t) {
+    for (int i = 0; i < 4; ++i) {
+      out += std::to_string(f.tets[t][i]);
+      out += ' ';
+    }
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const Rational& q = f.params[4 * t + i][k];
+        if (options.exact) {
+          out += to_string(q);
+        } else {
+          append_double(out, q.get_d());
+        }
+        out += (i == 3 && k == 2) ? '\n' : ' ';
+      }
+    }
+  }
+  const bool walls = options.walls && f.has_walls;
+  const bool features = options.features && f.has_features;
+  if (walls) {
+    out += std::to_string(f.walls.size()) + "\n";
+    for (const WallFacet& w : f.walls) {
+      out += std::to_string(w.vertices[0]) + " " + std::to_string(w.vertices[1]) + " " +
+             std::to_string(w.vertices[2]) + " ";
+      append_double(out, w.distance);
+      out += '\n';
+    }
+  }
+  if (features) {
+    const auto& fm = f.features;
+    out += std::to_string(fm.vertices.size()) + " " + std::to_string(fm.edges.size()) + " " +
+           std::to_string(fm.faces.size()) + "\n";
+    for (int v : fm.vertices) out += std::to_string(v) + "\n";
+    for (const auto& e : fm.edges) out += std::to_string(e[0]) + " " + std::to_string(e[1]) + "\n";
+    for (const auto& t : fm.faces)
+      out += std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  }
+  return out;
+}
+
+Result<bool> write_hexex(const std::string& path, const HexexFile& f,
+                         const HexexWriteOptions& options) {
+  return write_file_atomic(path, format_hexex(f, options));
+}
+
+Result<bool> write_file_atomic(const std::string& path, std::string_view content) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::FILE* fp = std::fopen(tmp.c_str(), "wb");
+    if (!fp) return make_error(ErrorCode::Io, path + ": cannot create file");
+    const bool ok = std::fwrite(content.data(), 1, content.size(), fp) == content.size();
+    const bool closed = std::fclose(fp) == 0;
+    if (!ok || !closed) {
+      std::remove(tmp.c_str());
+      return make_error(ErrorCode::Io, path + ": write failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return make_error(ErrorCode::Io, path + ": cannot rename temporary file into place");
+  }
+  return true;
+}
+
+}  // namespace hexquant

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+// The .hexex format (libHexEx, with the MC3D/QGP3D extensions: exact "p/q" parameters, optional
+// wall facets, optional feature markers). See ../shared/docs/formats.md and README.md §Formats.
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.h"
+#include "core/rational.h"
+
+namespace hexquant {
+
+struct WallFacet {
+  std::array<int, 3> vertices{};
+  double distance = 0;  // informative only (distance from the wall's origin)
+};
+
+struct FeatureMarks {
+  std::vector<int> vertices;
+  std::vector<std::array<int, 2>> edges;
+  std::vector<std::array<int, 3>> faces;
+  bool empty() const { return vertices.empty() && edges.empty() && faces.empty(); }
+};
+
+/// The content of a .hexex file, as read (no topology yet).
+struct HexexFile {
+  std::vector<Vec3d> positions;
+  std::vector<std::array<int, 4>> tets;
+  std::vector<Vec3Q> params;  // 4 per tet, in the tet's vertex order
+  bool rational_tokens = false;  // some parameter was written as p/q
+  bool has_walls = false;
+  std::vector<WallFacet> walls;
+  bool has_features = false;
+  FeatureMarks features;
+
+  // Source lines (1-based) for diagnostics of later, semantic checks.
+  std::string source;
+  std::vector<int> tet_lines, wall_lines;
+  std::vector<int> feature_vertex_lines, feature_edge_lines, feature_face_lines;
+};
+
+/// Reads a .hexex file. Every syntax error gives ErrorCode::MalformedInput with the message
+/// "file:line: what is wrong"; a missing file gives ErrorCode::Io.
+Result<HexexFile> read_hexex(const std::string& path);
+/// Parses .hexex text; `name` is used in messages.
+Result<HexexFile> parse_hexex(std::string_view text, const std::string& name);
+
+struct HexexWriteOptions {
+  bool exact = true;      // parameters as canonical p/q (round-trip exact) instead of doubles
+  bool walls = true;      // write the wall section if present
+  bool features = true;   // write the feature section if present
+};
+
+/// Writes atomically (temporary file + rename): either the whole file appears or nothing.
+Result<bool> write_hexex(const std::string& path, const HexexFile& file,
+                         const HexexWriteOptions& options = {});
+std::string format_hexex(const HexexFile& file, const HexexWriteOptions& options = {});
+
+/// Writes `content` to `path` through a temporary file in the same directory and a rename.
+Result<bool> write_file_atomic(const std::string& path, std::string_view content);
+
+}  // namespace hexquant

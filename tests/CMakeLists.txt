@@ -1,0 +1,28 @@
+include(GoogleTest)
+
+# Shared test helpers: data paths, running the CLI, temporary files.
+add_library(hexquant_test_support STATIC support/test_support.cpp)
+target_include_directories(hexquant_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hexquant_test_support PUBLIC GTest::gtest hexquant::core nlohmann_json::nlohmann_json
+  PRIVATE hexquant_flags)
+target_compile_definitions(hexquant_test_support PUBLIC
+  HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  HEXQUANT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HEXQUANT_CLI="$<TARGET_FILE:hexquant>")
+
+# hexquant_add_test(<name> SOURCES ... DEPS ...): one GoogleTest binary per module.
+function(hexquant_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(test_${name} ${ARG_SOURCES})
+  target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} hexquant_test_support GTest::gtest_main
+    hexquant_flags)
+  add_dependencies(test_${name} hexquant)
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name};${ARG_LABELS}")
+endfunction()
+
+hexquant_add_test(core SOURCES core/test_rational.cpp core/test_octahedral.cpp
+  core/test_predicates.cpp DEPS hexquant::core)
+hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp DEPS hexquant::io hexquant::param)
+hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
+  DEPS hexquant::param)
+hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
