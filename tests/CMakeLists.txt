@@ -26,3 +26,5 @@ hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp DEPS hexqua
 hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
   DEPS hexquant::param)
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
+hexquant_add_test(generate SOURCES generate/test_generate.cpp generate/test_refine.cpp
+  generate/test_generate_cli.cpp generate/generate_checks.cpp DEPS hexquant::generate)

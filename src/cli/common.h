@@ -44,5 +44,7 @@ struct Command {
 using Commands = std::vector<Command>;
 
 void register_info(CLI::App& app, Commands& commands);
+void register_generate(CLI::App& app, Commands& commands);
+void register_refine(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli
