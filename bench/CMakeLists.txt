@@ -1,1 +1,5 @@
-
+# Benchmarks print tables (medians, ratios); they never assert timings.
+add_executable(bench_foundation bench_foundation.cpp)
+target_link_libraries(bench_foundation PRIVATE hexquant::param hexquant::generate hexquant_flags)
+target_compile_definitions(bench_foundation PRIVATE
+  HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -110,8 +110,8 @@ int run_generate(GenerateCliOptions& o) {
 
   auto shape = generate(g);
   if (!shape) return report_error(shape.error(), o.common);
-  const GeneratedShape& s = *shape;
-  const ParamMesh& pm = s.mesh;
+  GeneratedShape& s = *shape;
+  ParamMesh& pm = s.mesh;
 
   Json check = Json::object();
   if (!o.no_check) {
@@ -128,7 +128,7 @@ int run_generate(GenerateCliOptions& o) {
   }
   HexexWriteOptions w;
   w.exact = !o.doubles;
-  auto written = write_hexex(o.output, to_hexex(pm), w);
+  auto written = write_hexex(o.output, to_hexex(std::move(pm)), w);  // pm.chart is gone now
   if (!written) return report_error(written.error(), o.common);
 
   Json j = Json::object();

@@ -99,7 +99,7 @@ int run_refine(const RefineCliOptions& o) {
   }
   HexexWriteOptions w;
   w.exact = !o.doubles;
-  auto written = write_hexex(o.output, to_hexex(*refined), w);
+  auto written = write_hexex(o.output, to_hexex(std::move(*refined)), w);
   if (!written) return report_error(written.error(), o.common);
 
   Json j = Json::object();

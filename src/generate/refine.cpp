@@ -109,9 +109,16 @@ Result<ParamMesh> refine_once(const ParamMesh& pm, RefineStats& stats) {
       if (!found) stats.children_non_positive_3d += 1;
       for (const auto& c : kCorner) stats.children_non_positive_3d += !positive_3d(c);
     }
+    // Each parent corner is used by exactly one child (its corner tet): move it there.
     auto emit = [&](const int* c) {
       f.tets.push_back({vid[c[0]], vid[c[1]], vid[c[2]], vid[c[3]]});
-      for (int i = 0; i < 4; ++i) f.params.push_back(par[c[i]]);
+      for (int i = 0; i < 4; ++i) {
+        if (c[i] < 4) {
+          f.params.push_back(std::move(par[c[i]]));
+        } else {
+          f.params.push_back(par[c[i]]);
+        }
+      }
     };
     for (const auto& c : kCorner) emit(c);
     for (const auto& c : oct.tet[diagonal]) emit(c);

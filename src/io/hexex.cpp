@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -263,6 +264,30 @@ void append_double(std::string& out, double d) {
   out.append(buf, ptr);
 }
 
+// Same text as to_string(z), without a temporary string per number.
+void append_integer(std::string& out, const mpz_class& z) {
+  if (z.fits_slong_p()) {
+    char buf[24];
+    const auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), z.get_si());
+    (void)ec;
+    out.append(buf, ptr);
+    return;
+  }
+  const std::size_t old = out.size();
+  out.resize(old + mpz_sizeinbase(z.get_mpz_t(), 10) + 2);  // digits (maybe one too many), sign, NUL
+  mpz_get_str(out.data() + old, 10, z.get_mpz_t());
+  out.resize(old + std::strlen(out.data() + old));
+}
+
+// Same text as to_string(q): "p/q", or "p" for integers.
+void append_rational(std::string& out, const Rational& q) {
+  append_integer(out, q.get_num());
+  if (q.get_den() != 1) {
+    out += '/';
+    append_integer(out, q.get_den());
+  }
+}
+
 }  // namespace
 
 Result<HexexFile> parse_hexex(std::string_view text, const std::string& name) {
@@ -272,10 +297,22 @@ Result<HexexFile> parse_hexex(std::string_view text, const std::string& name) {
 Result<HexexFile> read_hexex(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return make_error(ErrorCode::Io, path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return make_error(ErrorCode::Io, path + ": read error");
-  const std::string text = std::move(ss).str();
+  // One read of the known size; streaming through an ostringstream copied the text several
+  // times (a third of the reading time of a 20 MB file).
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  if (size >= 0) {
+    text.resize(static_cast<std::size_t>(size));
+    in.seekg(0);
+    if (!in.read(text.data(), size)) return make_error(ErrorCode::Io, path + ": read error");
+  } else {  // not seekable (a pipe): stream it
+    in.clear();
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) return make_error(ErrorCode::Io, path + ": read error");
+    text = std::move(ss).str();
+  }
   return parse_hexex(text, path);
 }
 
@@ -300,7 +337,7 @@ std::string format_hexex(const HexexFile& f, const HexexWriteOptions& options) {
       for (int k = 0; k < 3; ++k) {
         const Rational& q = f.params[4 * t + i][k];
         if (options.exact) {
-          out += to_string(q);
+          append_rational(out, q);
         } else {
           append_double(out, q.get_d());
         }

@@ -52,6 +52,8 @@ Result<ParamMesh> make_param_mesh(std::vector<Vec3d> positions, std::vector<Tet>
                                   std::vector<Vec3Q> chart);
 /// Converts back to file content (for writing).
 HexexFile to_hexex(const ParamMesh& pm);
+/// Same, moving the chart out of `pm` instead of copying it (its rationals are most of the memory).
+HexexFile to_hexex(ParamMesh&& pm);
 
 /// Singularity classification of one edge.
 struct EdgeInfo {

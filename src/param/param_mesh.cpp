@@ -156,4 +156,12 @@ HexexFile to_hexex(const ParamMesh& pm) {
   return f;
 }
 
+HexexFile to_hexex(ParamMesh&& pm) {
+  std::vector<Vec3Q> chart = std::move(pm.chart);
+  pm.chart.clear();
+  HexexFile f = to_hexex(static_cast<const ParamMesh&>(pm));
+  f.params = std::move(chart);
+  return f;
+}
+
 }  // namespace hexquant
