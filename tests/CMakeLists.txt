@@ -26,3 +26,5 @@ hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp DEPS hexqua
 hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
   DEPS hexquant::param)
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
+hexquant_add_test(mc SOURCES mc/test_mc_synthetic.cpp mc/test_mc_validator.cpp mc/test_mc_datasets.cpp
+  mc/test_mc_cli.cpp mc/synthetic.cpp mc/mc_invariants.cpp DEPS hexquant::mc hexquant::io)
