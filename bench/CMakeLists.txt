@@ -1,1 +1,5 @@
 
+# bench_mc: motorcycle complex build + validate per dataset file.
+add_executable(bench_mc bench_mc.cpp)
+target_link_libraries(bench_mc PRIVATE hexquant::mc hexquant_flags)
+target_compile_definitions(bench_mc PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -93,7 +93,9 @@ void build_regions(MotorcycleComplex& mc) {
             visited[ha.idx] = 1;
             out.push_back(ha);
             Pos pos = where.at(ha.idx);
-            while (true) {
+            // Turning around the end node within the region ends at the next singular arc; the
+            // guard only protects against a non-manifold boundary.
+            for (std::size_t turn = 0; turn <= where.size(); ++turn) {
               const auto& lp = mc.patches[pos.patch].loops[pos.loop];
               const HalfArcId nx = lp[(pos.index + 1) % lp.size()];
               if (!regular_boundary_arc(nx)) {

@@ -87,7 +87,7 @@ bool check_ids(Checker& c) {
     for (int he : arc.halfedges)
       if (!in(he, 2 * m.n_edges())) c.fail("arc " + std::to_string(a) + ": bad halfedge");
     for (const ArcWedge& w : arc.wedges)
-      if (!in(w.block.idx, mc.n_blocks()) || !in(w.tet, m.n_tets()))
+      if (!in(w.block.idx, mc.n_blocks()) || !in(w.tet, m.n_tets()) || w.dir < kNoDir || w.dir > 5)
         c.fail("arc " + std::to_string(a) + ": bad wedge");
     for (PatchId p : arc.patches)
       if (!in(p.idx, mc.n_patches())) c.fail("arc " + std::to_string(a) + ": bad patch id");
@@ -100,6 +100,11 @@ bool check_ids(Checker& c) {
       c.fail("patch " + std::to_string(p) + ": bad blocks or no faces");
     for (int h : patch.halffaces)
       if (!in(h, m.n_halffaces())) c.fail("patch " + std::to_string(p) + ": bad half-face");
+    for (Dir d : patch.side)
+      if (d < kNoDir || d > 5) c.fail("patch " + std::to_string(p) + ": bad side direction");
+    for (const PatchSide& side : patch.sides)
+      if (side.dir < kNoDir || side.dir > 5)
+        c.fail("patch " + std::to_string(p) + ": bad run direction");
     for (const auto& loop : patch.loops)
       for (HalfArcId ha : loop)
         if (!in(ha.arc().idx, mc.n_arcs())) c.fail("patch " + std::to_string(p) + ": bad halfarc");

@@ -173,6 +173,10 @@ void check_arcs(Checker& c) {
         continue;
       }
       if (!c.chart_ok[bi]) continue;
+      if (w.dir == kNoDir) {
+        c.fail(name + " has no direction in " + name_block(mc, bi));
+        continue;
+      }
       const Vec3Q& x = c.at(w.tet, tail(m, arc.halfedges[0]));
       if (!(x == w.from) || axis_dir(x, c.at(w.tet, head(m, arc.halfedges[0]))) != w.dir) {
         c.fail(name + ": stored position/direction in " + name_block(mc, bi) + " is wrong");

@@ -20,9 +20,9 @@ std::string write_case(const ParamMesh& pm, const std::string& name) {
 
 TEST(McCli, JsonReportOnTwoCubes) {
   const auto pm = test::make_mesh(test::polycube({{0, 0, 0}, {1, 0, 0}}), test::on_integer_plane);
-  const std::string in = write_case(pm, "two_cubes.hexex");
+  const std::string input = write_case(pm, "two_cubes.hexex");
   const std::string vtk = test::temp_dir() + "/two_cubes.vtk";
-  const auto r = test::run_cli({"mc", in, "--json", "--check", "--vtk", vtk});
+  const auto r = test::run_cli({"mc", input, "--json", "--check", "--vtk", vtk});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = r.json();
   for (const char* k : {"nodes", "arcs", "patches", "blocks", "singular_arcs", "singular_links",
@@ -47,8 +47,52 @@ TEST(McCli, JsonReportOnTwoCubes) {
   ss << f.rdbuf();
   const std::string text = ss.str();
   EXPECT_EQ(text.rfind("# vtk DataFile Version 3.0", 0), 0u);
-  EXPECT_NE(text.find("LINES 20 "), std::string::npos);
-  EXPECT_NE(text.find("CELL_DATA"), std::string::npos);
+  // Structural parse of the legacy format: sections, sizes and cell data lengths agree.
+  std::istringstream in(text.substr(text.find("DATASET")));
+  std::string word, type;
+  in >> word >> type;
+  EXPECT_EQ(type, "POLYDATA");
+  std::size_t n_points = 0, n_lines = 0, line_size = 0, n_polys = 0, poly_size = 0, n_cells = 0;
+  in >> word >> n_points >> type;
+  EXPECT_EQ(word, "POINTS");
+  double x;
+  for (std::size_t i = 0; i < 3 * n_points; ++i) in >> x;
+  in >> word >> n_lines >> line_size;
+  EXPECT_EQ(word, "LINES");
+  EXPECT_EQ(n_lines, 20u);
+  std::size_t read = 0;
+  for (std::size_t i = 0; i < n_lines; ++i) {
+    std::size_t k, v;
+    in >> k;
+    read += k + 1;
+    for (std::size_t j = 0; j < k; ++j) {
+      in >> v;
+      EXPECT_LT(v, n_points);
+    }
+  }
+  EXPECT_EQ(read, line_size);
+  in >> word >> n_polys >> poly_size;
+  EXPECT_EQ(word, "POLYGONS");
+  EXPECT_EQ(poly_size, 4 * n_polys);
+  for (std::size_t i = 0; i < poly_size; ++i) in >> x;
+  in >> word >> n_cells;
+  EXPECT_EQ(word, "CELL_DATA");
+  EXPECT_EQ(n_cells, n_lines + n_polys);
+  int singular = 0;
+  for (const char* name : {"kind", "id", "block"}) {
+    std::string lt, def, nm, ty;
+    int comps;
+    in >> word >> nm >> ty >> comps >> lt >> def;
+    EXPECT_EQ(word, "SCALARS");
+    EXPECT_EQ(nm, name);
+    for (std::size_t i = 0; i < n_cells; ++i) {
+      int v;
+      in >> v;
+      if (nm == "kind" && v == 2) ++singular;
+    }
+  }
+  EXPECT_TRUE(static_cast<bool>(in));
+  EXPECT_EQ(singular, 16);
 }
 
 TEST(McCli, InvalidWallsFailTheCheck) {
