@@ -2,6 +2,7 @@
 // Incidences in block charts (mc.md §5.6): the block sectors around every arc and node, the sides,
 // edges, corners, arcs and nodes of every block.
 #include <algorithm>
+#include <tuple>
 
 #include "mc/build_detail.h"
 
@@ -97,14 +98,15 @@ void build_node_sectors(BuildContext& c) {
         const int h = m.tet_halfface(t, i);
         if (!c.bb[h >> 1]) continue;
         const int t2 = m.halfface_tet(h ^ 1);
-        const NodeSectorLink link{sector_of[t], t2 < 0 ? -1 : sector_of[t2],
-                                  mc.halfface_halfpatch[h]};
-        const bool seen = std::any_of(node.links.begin(), node.links.end(), [&](const auto& l) {
-          return l.a == link.a && l.b == link.b && l.halfpatch == link.halfpatch;
-        });
-        if (!seen) node.links.push_back(link);
+        node.links.push_back({sector_of[t], t2 < 0 ? -1 : sector_of[t2], mc.halfface_halfpatch[h]});
       }
     }
+    auto key = [](const NodeSectorLink& l) { return std::tuple(l.a, l.b, l.halfpatch.idx); };
+    std::sort(node.links.begin(), node.links.end(),
+              [&](const auto& x, const auto& y) { return key(x) < key(y); });
+    node.links.erase(std::unique(node.links.begin(), node.links.end(),
+                                 [&](const auto& x, const auto& y) { return key(x) == key(y); }),
+                     node.links.end());
     for (int t : star) sector_of[t] = -1;
   }
 }

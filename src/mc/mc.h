@@ -340,8 +340,12 @@ std::array<NodeId, 4> patch_corners(const MotorcycleComplex& mc, HalfPatchId hp)
 /// Position of node n in the chart of block b (nullopt if n is not on b or is on it several times
 /// at different positions).
 std::optional<Vec3Q> node_position(const MotorcycleComplex& mc, NodeId n, BlockId b);
-/// True if arc a lies inside a side of block b (not on a block edge) in every occurrence.
+/// True if arc a lies inside a side of block b (not on a block edge) in every occurrence. The
+/// block's "side arcs" of mc.md §5.6 are its Block::arcs with location.dim == 2, its "edge nodes"
+/// (T-junctions inside block edges) its Block::nodes with location.dim == 1.
 bool is_flat_in_block(const MotorcycleComplex& mc, ArcId a, BlockId b);
+/// True if arc a is flat in every block around it (no block has it on a block edge).
+bool is_flat_arc(const MotorcycleComplex& mc, ArcId a);
 
 /// A block around a node or arc together with the map from a reference chart into its chart.
 struct BlockInChart {

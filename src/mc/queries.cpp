@@ -162,6 +162,12 @@ bool is_flat_in_block(const MotorcycleComplex& mc, ArcId a, BlockId b) {
   return any;
 }
 
+bool is_flat_arc(const MotorcycleComplex& mc, ArcId a) {
+  const auto& wedges = mc.arcs[a.idx].wedges;
+  return !wedges.empty() && std::all_of(wedges.begin(), wedges.end(),
+                                        [](const ArcWedge& w) { return w.location.dim == 2; });
+}
+
 std::vector<BlockInChart> blocks_around_node(const MotorcycleComplex& mc, NodeId n) {
   const Node& node = mc.nodes[n.idx];
   std::vector<BlockInChart> out;

@@ -112,6 +112,32 @@ void expect_invariants(const BuiltMc& b, const std::string& what) {
     }
   }
 
+  // Block-local data (what a q-chart BFS uses): every arc occurrence runs from an occurrence of
+  // its start node to one of its end node, by its exact length along its direction.
+  for (int bi = 0; bi < mc.n_blocks(); ++bi) {
+    const Block& block = mc.blocks[bi];
+    auto occurs = [&](NodeId n, const Vec3Q& x) {
+      return std::any_of(block.nodes.begin(), block.nodes.end(),
+                         [&](const BlockNode& bn) { return bn.node == n && bn.position == x; });
+    };
+    for (const BlockArc& ba : block.arcs) {
+      const Arc& arc = mc.arc(ba.arc);
+      ASSERT_NE(ba.dir, kNoDir);
+      Vec3Q to = ba.from;
+      to[dir_axis(ba.dir)] += dir_sign(ba.dir) * arc.length;
+      EXPECT_TRUE(occurs(arc.from, ba.from)) << "block " << bi << " arc " << ba.arc.idx;
+      EXPECT_TRUE(occurs(arc.to, to)) << "block " << bi << " arc " << ba.arc.idx;
+      ASSERT_TRUE(ba.location.dim == 1 || ba.location.dim == 2);
+      if (ba.location.dim == 1) {
+        EXPECT_EQ(dir_axis(ba.dir), block_edge_axis(ba.location.index));
+      } else {
+        EXPECT_NE(dir_axis(ba.dir), dir_axis(ba.location.index));
+      }
+    }
+    for (const BlockNode& bn : block.nodes)
+      EXPECT_EQ(bn.location, locate_in_box(bn.position, block.lo, block.hi));
+  }
+
   // Singular links match the tet mesh's; boundary regions partition the boundary patches.
   EXPECT_EQ(mc.singular_links.size(), b.pa.singular_links.size());
   std::set<int> in_region;

@@ -159,6 +159,18 @@ TEST(McSynthetic, TJunctions) {
     }
     EXPECT_EQ(long_edges, 2);
     EXPECT_EQ(split_sides, 1);
+    // Only the arc under the middle of the top block is flat in a block (inside its bottom side),
+    // and it is on block edges of the two lower blocks.
+    int flat_somewhere = 0, flat_everywhere = 0;
+    for (int a = 0; a < b.mc.n_arcs(); ++a) {
+      bool any = false;
+      for (int bi = 0; bi < b.mc.n_blocks(); ++bi)
+        any = any || is_flat_in_block(b.mc, ArcId(a), BlockId(bi));
+      flat_somewhere += any;
+      flat_everywhere += is_flat_arc(b.mc, ArcId(a));
+    }
+    EXPECT_EQ(flat_somewhere, 1);
+    EXPECT_EQ(flat_everywhere, 0);
   }
 }
 
