@@ -28,3 +28,5 @@ hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp 
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
 hexquant_add_test(generate SOURCES generate/test_generate.cpp generate/test_refine.cpp
   generate/test_generate_cli.cpp generate/generate_checks.cpp DEPS hexquant::generate)
+hexquant_add_test(mc SOURCES mc/test_mc_synthetic.cpp mc/test_mc_validator.cpp mc/test_mc_datasets.cpp
+  mc/test_mc_cli.cpp mc/synthetic.cpp mc/mc_invariants.cpp DEPS hexquant::mc hexquant::io)

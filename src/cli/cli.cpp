@@ -16,6 +16,7 @@ int run(int argc, char** argv) {
   register_info(app, commands);
   register_generate(app, commands);
   register_refine(app, commands);
+  register_mc(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

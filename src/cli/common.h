@@ -46,5 +46,6 @@ using Commands = std::vector<Command>;
 void register_info(CLI::App& app, Commands& commands);
 void register_generate(CLI::App& app, Commands& commands);
 void register_refine(CLI::App& app, Commands& commands);
+void register_mc(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli
