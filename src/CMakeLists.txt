@@ -6,6 +6,7 @@ hexquant_add_stage(io SOURCES io/hexex.cpp DEPS hexquant::core)
 hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
   DEPS hexquant::mesh hexquant::io)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/igm_check.cpp extract/quality.cpp
-  extract/structure.cpp extract/distance.cpp extract/writers.cpp DEPS hexquant::param)
+  extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
+  DEPS hexquant::param)
 hexquant_add_stage(cli SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp cli/cmd_extract.cpp
   DEPS hexquant::param hexquant::extract CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -131,9 +131,15 @@ int run_extract(const ExtractCliOptions& o) {
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   stage["read"] = sw.seconds();
+  log.info("read " + o.input + ": " + std::to_string(pm->mesh.n_tets()) + " tets in " +
+           std::to_string(stage["read"].get<double>()) + " s");
   sw.reset();
   const ParamAnalysis pa = analyze(*pm);
   stage["analyze"] = sw.seconds();
+  log.info("analysis: " + std::to_string(pa.singular_edges.size()) + " singular edges, " +
+           std::to_string(pa.inverted_tets) + " inverted and " +
+           std::to_string(pa.degenerate_tets) + " degenerate tets in " +
+           std::to_string(stage["analyze"].get<double>()) + " s");
   sw.reset();
 
   ExtractOptions eo;
@@ -150,6 +156,9 @@ int run_extract(const ExtractCliOptions& o) {
   co.hausdorff_samples = o.hausdorff_samples;
   const HexMeshReport rep = check_hex_mesh(ex->mesh, ref, co);
   stage["check"] = sw.seconds();
+  log.info(std::string("checks: ") + (rep.valid_mesh ? "valid" : "INVALID") + ", min scaled Jacobian " +
+           std::to_string(rep.quality.min_sj) + " in " +
+           std::to_string(stage["check"].get<double>()) + " s");
   sw.reset();
 
   const bool positive_ok = !o.require_positive || rep.quality.nonpositive == 0;

@@ -19,10 +19,14 @@ namespace hexquant::extract_detail {
 __extension__ typedef __int128 Int128;
 __extension__ typedef unsigned __int128 UInt128;
 
-/// Scaled coordinates below this bound use Int128. Differences of points or box corners are then
-/// below 2^40, cross products of two differences below 2^81, and the dot product of such a
-/// normal with a difference below 3 * 2^121 < 2^127: no intermediate overflows.
-inline constexpr std::int64_t kSmallBound = std::int64_t{1} << 38;
+/// A tet uses Int128 when its scaled coordinates are below 2^kSmallCoordBits and its scale d
+/// below 2^kSmallScaleBits. Every grid point or cube corner the extraction evaluates lies within
+/// two units of the tet's bounding box, so its scaled coordinates are below 2^37 + 2^37 = 2^38;
+/// differences are below 2^39, cross products of two differences below 2^79, d times such an
+/// axis below 2^115, and every dot product of three such terms (or of an axis with a grid point)
+/// below 3 * 2^119 < 2^127: no intermediate overflows.
+inline constexpr int kSmallCoordBits = 37;
+inline constexpr int kSmallScaleBits = 36;
 
 template <class Int>
 using IVec = std::array<Int, 3>;
@@ -87,58 +91,94 @@ struct ScaledTet {
 /// convex hull against the open cube; Closed = closed hull against the closed cube.
 enum class Contact { Open, Closed };
 
-/// Separating-axis test of conv(pts) (1 to 4 points) against the unit cube [k, k+1]^3 scaled by
-/// d. The candidate axes are the coordinate axes, the normals of all point triples and the cross
-/// products of all point differences with the coordinate axes: the facet normals of the
-/// Minkowski difference, so the test is complete. Open contact: disjoint iff some axis separates
-/// weakly (the projections of an open set are open intervals, or a point along a flat set's
-/// normal); Closed: iff some axis separates strictly.
+/// Separating-axis test of conv(pts) (1 to 4 points) against unit cubes [k, k+1]^3 of the chart
+/// scaled by d. The candidate axes are the coordinate axes, the normals of all point triples and
+/// the cross products of all point differences with the coordinate axes: the facet normals of
+/// the Minkowski difference, so the test is complete. Open contact: disjoint iff some axis
+/// separates weakly (projections of the open sets are open intervals, or a point along a flat
+/// set's normal); Closed: iff some axis separates strictly. The hull's projections are computed
+/// once, so testing one more cube costs one dot product per axis.
+template <class Int>
+class CubeSat {
+ public:
+  CubeSat(std::span<const IVec<Int>> pts, const Int& d) : d_(d) {
+    const int n = static_cast<int>(pts.size());
+    for (int j = 0; j < 3; ++j) {
+      cmin_[j] = pts[0][j];
+      cmax_[j] = pts[0][j];
+      for (int i = 1; i < n; ++i) {
+        if (pts[i][j] < cmin_[j]) cmin_[j] = pts[i][j];
+        if (pts[i][j] > cmax_[j]) cmax_[j] = pts[i][j];
+      }
+    }
+    const Int zero(0);
+    for (int a = 0; a < n; ++a) {
+      for (int b = a + 1; b < n; ++b) {
+        const IVec<Int> e = sub(pts[b], pts[a]);
+        add(pts, IVec<Int>{zero, e[2], Int(-e[1])});  // e x e_u
+        add(pts, IVec<Int>{Int(-e[2]), zero, e[0]});  // e x e_v
+        add(pts, IVec<Int>{e[1], Int(-e[0]), zero});  // e x e_w
+        for (int c = b + 1; c < n; ++c) add(pts, cross(e, sub(pts[c], pts[a])));
+      }
+    }
+  }
+
+  bool meets(const Vec3i& k, Contact contact) const {
+    auto separated = [&](const Int& pmin, const Int& pmax, const Int& blo, const Int& bhi) {
+      return contact == Contact::Open ? (pmax <= blo || pmin >= bhi)
+                                      : (pmax < blo || pmin > bhi);
+    };
+    for (int j = 0; j < 3; ++j) {
+      const Int lo = d_ * k[j];
+      if (separated(cmin_[j], cmax_[j], lo, Int(lo + d_))) return false;
+    }
+    Int mk;
+    for (int i = 0; i < n_axes_; ++i) {
+      const Axis& ax = axes_[i];
+      mk = ax.md[0] * k[0];
+      mk += ax.md[1] * k[1];
+      mk += ax.md[2] * k[2];
+      if (separated(ax.pmin, ax.pmax, Int(mk + ax.lo_off), Int(mk + ax.hi_off))) return false;
+    }
+    return true;
+  }
+
+ private:
+  struct Axis {
+    IVec<Int> md;        // d * m
+    Int lo_off, hi_off;  // box projection on m: [md . k + lo_off, md . k + hi_off]
+    Int pmin, pmax;      // hull projection on m
+  };
+  void add(std::span<const IVec<Int>> pts, const IVec<Int>& m) {
+    if (is_zero(m)) return;
+    Axis& ax = axes_[n_axes_++];
+    ax.pmin = dot(m, pts[0]);
+    ax.pmax = ax.pmin;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      const Int v = dot(m, pts[i]);
+      if (v < ax.pmin) ax.pmin = v;
+      if (v > ax.pmax) ax.pmax = v;
+    }
+    ax.lo_off = 0;
+    ax.hi_off = 0;
+    for (int j = 0; j < 3; ++j) {
+      ax.md[j] = d_ * m[j];
+      if (sign_of(m[j]) < 0) {
+        ax.lo_off += ax.md[j];
+      } else {
+        ax.hi_off += ax.md[j];
+      }
+    }
+  }
+  Int d_;
+  IVec<Int> cmin_, cmax_;
+  std::array<Axis, 22> axes_;  // at most 6 edges x 3 + 4 triples
+  int n_axes_ = 0;
+};
+
 template <class Int>
 bool meets_cube(std::span<const IVec<Int>> pts, const Int& d, const Vec3i& k, Contact contact) {
-  const int n = static_cast<int>(pts.size());
-  const IVec<Int> lo{Int(d * Int(k[0])), Int(d * Int(k[1])), Int(d * Int(k[2]))};
-  auto separated = [&](const Int& pmin, const Int& pmax, const Int& blo, const Int& bhi) {
-    return contact == Contact::Open ? (pmax <= blo || pmin >= bhi) : (pmax < blo || pmin > bhi);
-  };
-  auto separates = [&](const IVec<Int>& m) {
-    if (is_zero(m)) return false;
-    Int pmin = dot(m, pts[0]), pmax = pmin;
-    for (int i = 1; i < n; ++i) {
-      const Int v = dot(m, pts[i]);
-      if (v < pmin) pmin = v;
-      if (v > pmax) pmax = v;
-    }
-    Int blo = dot(m, lo), bhi = blo;
-    for (int j = 0; j < 3; ++j) {
-      if (sign_of(m[j]) < 0) {
-        blo += m[j] * d;
-      } else {
-        bhi += m[j] * d;
-      }
-    }
-    return separated(pmin, pmax, blo, bhi);
-  };
-  for (int j = 0; j < 3; ++j) {
-    Int pmin = pts[0][j], pmax = pmin;
-    for (int i = 1; i < n; ++i) {
-      if (pts[i][j] < pmin) pmin = pts[i][j];
-      if (pts[i][j] > pmax) pmax = pts[i][j];
-    }
-    if (separated(pmin, pmax, lo[j], Int(lo[j] + d))) return false;
-  }
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
-      const IVec<Int> e = sub(pts[b], pts[a]);
-      const Int zero(0);
-      if (separates(IVec<Int>{zero, e[2], Int(-e[1])})) return false;  // e x e_u
-      if (separates(IVec<Int>{Int(-e[2]), zero, e[0]})) return false;  // e x e_v
-      if (separates(IVec<Int>{e[1], Int(-e[0]), zero})) return false;  // e x e_w
-      for (int c = b + 1; c < n; ++c) {
-        if (separates(cross(e, sub(pts[c], pts[a])))) return false;
-      }
-    }
-  }
-  return true;
+  return CubeSat<Int>(pts, d).meets(k, contact);
 }
 
 /// Affine functions f_i(x) = n_i . (x - a_i) of a tet, one per local face i (opposite vertex i,

@@ -283,9 +283,16 @@ HexMeshReport check_hex_mesh(const HexMesh& hm, const MapReference& ref,
     StructureCheck c{"singular_structure", true, ""};
     std::map<std::pair<bool, int>, std::int64_t> expected;
     bool integral = true;
+    std::string ref_text;
     for (const auto& [k, len] : ref.singular_length) {
-      if (len.get_den() != 1 || !len.get_num().fits_slong_p()) integral = false;
-      if (len != 0) expected[k] = len.get_num().get_si();
+      if (len == 0) continue;
+      ref_text += (ref_text.empty() ? "" : ", ") + to_string(len) + " x " +
+                  (k.first ? "boundary" : "interior") + " valence " + std::to_string(k.second);
+      if (len.get_den() != 1 || !len.get_num().fits_slong_p()) {
+        integral = false;
+      } else {
+        expected[k] = len.get_num().get_si();
+      }
     }
     // Edges the analysis could not classify (around degenerate or inverted tets) are left out of
     // the reference; if one of them were singular, the hex mesh would show more singular edges
@@ -293,7 +300,7 @@ HexMeshReport check_hex_mesh(const HexMesh& hm, const MapReference& ref,
     c.pass = integral && expected == rep.singular_edges;
     c.detail = "hex mesh: " + valence_string(rep.singular_edges);
     if (!c.pass) {
-      c.detail += "; map: " + valence_string(expected);
+      c.detail += "; map: " + (ref_text.empty() ? std::string("none") : ref_text);
       if (!integral) c.detail += " (a singular length is not an integer)";
     }
     if (ref.undecided_edges > 0)

@@ -98,13 +98,15 @@ ParamMesh cube6(int n) {
   return unit_cube(n, tets);
 }
 
-ParamMesh rechart(const ParamMesh& pm, std::uint32_t seed, int range) {
-  std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> rot(0, 23), tr(-range, range);
+ParamMesh rechart(const ParamMesh& pm, std::uint32_t seed, std::int64_t range) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> rot(0, 23);
+  std::uniform_int_distribution<std::int64_t> tr(-range, range);
   std::vector<Vec3Q> chart;
   for (int t = 0; t < pm.mesh.n_tets(); ++t) {
     const Rotation r = Rotation::from_index(rot(rng));
-    const Vec3Q off(Rational(tr(rng)), Rational(tr(rng)), Rational(tr(rng)));
+    const Vec3Q off(Rational(static_cast<long>(tr(rng))), Rational(static_cast<long>(tr(rng))),
+                    Rational(static_cast<long>(tr(rng))));
     for (int i = 0; i < 4; ++i) chart.push_back(r.apply(pm.param(t, i)) + off);
   }
   return build(pm.mesh.positions(), pm.mesh.tets(), std::move(chart));

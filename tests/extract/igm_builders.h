@@ -17,7 +17,7 @@ ParamMesh cube5(int n);
 ParamMesh cube6(int n);
 /// Every tet re-expressed in a random chart: a random rotation of Oct and a random integer
 /// translation in [-range, range]^3 per tet.
-ParamMesh rechart(const ParamMesh& pm, std::uint32_t seed, int range = 5);
+ParamMesh rechart(const ParamMesh& pm, std::uint32_t seed, std::int64_t range = 5);
 /// k sectors around the w axis, sector j mapped to [0,n]^2 x [0,h] with 90-degree transitions
 /// between sectors: an interior singular edge of valence k and length h. Every unit of the
 /// parameter domain is split into sub^3 Kuhn cubes.

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <random>
 
 #include "extract/extract.h"
 #include "extract/igm_builders.h"
@@ -118,6 +120,37 @@ TEST(Extract, RandomRechartingGivesTheSameMesh) {
   expect_unit_cubes(big.result.mesh);
 }
 
+TEST(Extract, LargeCoordinatesTakeTheGmpPathWithTheSameResult) {
+  const ParamMesh base = test::kuhn_box(2, 2, 1, 2);
+  const Extracted ref = run(base);
+  EXPECT_EQ(ref.result.stats.exact_fallback_tets, 0);
+  // Translations near 2^45 exceed the 128-bit path's bound.
+  const Extracted big = run(test::rechart(base, 9, std::int64_t{1} << 45));
+  EXPECT_EQ(big.result.stats.exact_fallback_tets, base.mesh.n_tets());
+  EXPECT_EQ(big.result.mesh.n_hexes(), 4);
+  expect_all_checks_pass(big.report);
+  auto a = ref.result.mesh.vertices, b = big.result.mesh.vertices;
+  auto less = [](const Vec3d& x, const Vec3d& y) { return x.c < y.c; };
+  std::sort(a.begin(), a.end(), less);
+  std::sort(b.begin(), b.end(), less);
+  EXPECT_TRUE(a == b);
+  // Huge denominators: interior vertices off the grid planes moved by 3^-30.
+  std::vector<Vec3Q> chart = base.chart;
+  const Rational eps(1, mpz_class("205891132094649"));  // 3^30
+  for (auto& u : chart) {
+    bool all_half = true;
+    for (int c = 0; c < 3; ++c) all_half = all_half && u[c].get_den() == 2;
+    if (all_half)
+      for (int c = 0; c < 3; ++c) u[c] += (c + 1) * eps;
+  }
+  auto pm = make_param_mesh(base.mesh.positions(), base.mesh.tets(), chart);
+  ASSERT_TRUE(pm.ok());
+  const Extracted fine = run(*pm);
+  EXPECT_GT(fine.result.stats.exact_fallback_tets, 0);
+  EXPECT_EQ(fine.result.mesh.n_hexes(), 4);
+  expect_all_checks_pass(fine.report);
+}
+
 TEST(Extract, PrismAroundSingularEdge) {
   for (int k : {3, 5, 6}) {
     const int n = 2, h = 3;
@@ -190,6 +223,58 @@ TEST(Extract, FoldIsSkippedAndReported) {
   EXPECT_TRUE(e.report.find("quad_faces")->pass);
   EXPECT_FALSE(e.report.find("hex_count")->pass);
   EXPECT_FALSE(e.report.valid_mesh);
+}
+
+// Random perturbations of vertex parameters (one chart, so the map stays seamless), some snapped
+// to multiples of 1/2 to produce degenerate tets: the extraction must not fail, and whatever it
+// emits must be well-formed.
+TEST(Extract, RandomDefectsNeverBreakIt) {
+  const ParamMesh base = test::kuhn_box(3, 3, 3, 2);
+  std::mt19937 rng(2024);
+  std::uniform_int_distribution<int> pick(0, base.mesh.n_vertices() - 1), step(-3, 3);
+  int with_inverted = 0, with_degenerate = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    std::vector<Rational> shift(3 * base.mesh.n_vertices(), Rational(0));
+    for (int k = 0; k < 1 + trial % 6; ++k) {
+      const int v = pick(rng);
+      for (int c = 0; c < 3; ++c)
+        shift[3 * v + c] = trial % 2 ? Rational(step(rng), 2) : Rational(step(rng), 7);
+    }
+    std::vector<Vec3Q> chart = base.chart;
+    for (int t = 0; t < base.mesh.n_tets(); ++t)
+      for (int i = 0; i < 4; ++i)
+        for (int c = 0; c < 3; ++c) {
+          chart[4 * t + i][c] += shift[3 * base.mesh.tet(t)[i] + c];
+          chart[4 * t + i][c].canonicalize();
+        }
+    auto pm = make_param_mesh(base.mesh.positions(), base.mesh.tets(), chart);
+    ASSERT_TRUE(pm.ok());
+    const ParamAnalysis pa = analyze(*pm);
+    with_inverted += pa.inverted_tets > 0;
+    with_degenerate += pa.degenerate_tets > 0;
+    ExtractOptions o;
+    o.force = true;  // perturbed boundary vertices leave the integer planes
+    auto r = extract_hex_mesh(*pm, pa, o);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const ExtractStats& st = r->stats;
+    EXPECT_EQ(st.cells, st.hexes + st.skipped_cells()) << "trial " << trial;
+    EXPECT_LE(st.hexes, 27 + 27);
+    for (const auto& h : r->mesh.hexes) {
+      auto s = h;
+      std::sort(s.begin(), s.end());
+      EXPECT_EQ(std::adjacent_find(s.begin(), s.end()), s.end());
+      for (int v : h) ASSERT_TRUE(v >= 0 && v < r->mesh.n_vertices());
+    }
+    for (const Vec3d& p : r->mesh.vertices)
+      for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(p[c]));
+    const HexMeshReport rep = check_hex_mesh(r->mesh, map_reference(*pm, pa));
+    EXPECT_TRUE(rep.find("hex_cells")->pass || r->mesh.hexes.empty());
+    if (pa.inverted_tets == 0 && pa.degenerate_tets == 0 && check_integer_grid_map(*pm, pa).ok()) {
+      EXPECT_TRUE(rep.valid_mesh) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(with_inverted, 5);
+  EXPECT_GT(with_degenerate, 2);
 }
 
 TEST(IgmCheck, AcceptsIntegerGridMaps) {
