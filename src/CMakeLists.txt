@@ -9,4 +9,5 @@ hexquant_add_stage(extract SOURCES extract/extract.cpp extract/igm_check.cpp ext
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
   DEPS hexquant::param)
 hexquant_add_stage(cli SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp cli/cmd_extract.cpp
+  cli/extract_report.cpp
   DEPS hexquant::param hexquant::extract CLI11::CLI11 nlohmann_json::nlohmann_json)

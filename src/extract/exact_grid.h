@@ -77,11 +77,14 @@ bool is_zero(const IVec<Int>& a) {
   return sign_of(a[0]) == 0 && sign_of(a[1]) == 0 && sign_of(a[2]) == 0;
 }
 
-/// One tet's chart in scaled integer coordinates: p[i] = d * u_i, d > 0.
+/// One tet's chart, shifted by an integer offset (a grid translation, so cubes stay cubes and
+/// magnitudes depend only on the tet's size) and scaled to integers: p[i] = d * (u_i - offset),
+/// d > 0. Grid coordinates passed to the predicates are local (chart coordinate - offset).
 template <class Int>
 struct ScaledTet {
   std::array<IVec<Int>, 4> p;
   Int d;
+  Vec3i offset{0, 0, 0};
   IVec<Int> grid(const Vec3i& c) const {
     return {Int(d * Int(c[0])), Int(d * Int(c[1])), Int(d * Int(c[2]))};
   }
@@ -184,11 +187,21 @@ bool meets_cube(std::span<const IVec<Int>> pts, const Int& d, const Vec3i& k, Co
 /// Affine functions f_i(x) = n_i . (x - a_i) of a tet, one per local face i (opposite vertex i,
 /// kTetFace orientation), with f_i(p_i) = det(p1 - p0, p2 - p0, p3 - p0) and sum_i f_i = det:
 /// f_i(x) / det is the barycentric coordinate of x for vertex i.
+/// For grid points, f_i(d c) = nd_i . c - o_i with nd_i = d n_i and o_i = n_i . a_i.
 template <class Int>
 struct TetPlanes {
-  std::array<IVec<Int>, 4> n, a;
+  std::array<IVec<Int>, 4> n, a, nd;
+  std::array<Int, 4> o;
   Int det;
   Int eval(int i, const IVec<Int>& x) const { return dot(n[i], sub(x, a[i])); }
+  void eval_grid(const Vec3i& c, std::array<Int, 4>& f) const {
+    for (int i = 0; i < 4; ++i) {
+      f[i] = nd[i][0] * c[0];
+      f[i] += nd[i][1] * c[1];
+      f[i] += nd[i][2] * c[2];
+      f[i] -= o[i];
+    }
+  }
 };
 
 }  // namespace hexquant::extract_detail

@@ -28,10 +28,17 @@ ScaledTet<mpz_class> scale_tet(const ParamMesh& pm, int t) {
       mpz_lcm(st.d.get_mpz_t(), st.d.get_mpz_t(), pm.param(t, i)[c].get_den_mpz_t());
     }
   }
+  // Offset: floor of the first corner, when it fits (else 0; the GMP path copes with anything).
+  mpz_class fl;
+  for (int c = 0; c < 3; ++c) {
+    const Rational& q = pm.param(t, 0)[c];
+    mpz_fdiv_q(fl.get_mpz_t(), q.get_num_mpz_t(), q.get_den_mpz_t());
+    st.offset[c] = mpz_sizeinbase(fl.get_mpz_t(), 2) < 60 ? fl.get_si() : 0;
+  }
   for (int i = 0; i < 4; ++i) {
     for (int c = 0; c < 3; ++c) {
       const Rational& q = pm.param(t, i)[c];
-      st.p[i][c] = q.get_num() * (st.d / q.get_den());
+      st.p[i][c] = q.get_num() * (st.d / q.get_den()) - st.d * st.offset[c];
     }
   }
   return st;
@@ -50,6 +57,7 @@ bool fits_small(const ScaledTet<mpz_class>& st) {
 ScaledTet<Int128> narrow(const ScaledTet<mpz_class>& st) {
   ScaledTet<Int128> r;
   r.d = st.d.get_si();
+  r.offset = st.offset;
   for (int i = 0; i < 4; ++i)
     for (int c = 0; c < 3; ++c) r.p[i][c] = st.p[i][c].get_si();
   return r;
@@ -73,6 +81,8 @@ TetPlanes<Int> planes_of(const ScaledTet<Int>& st) {
     const IVec<Int>& c = st.p[kTetFace[i][2]];
     pl.n[i] = cross(sub(c, a), sub(b, a));  // inward: kTetFace is outward
     pl.a[i] = a;
+    pl.o[i] = dot(pl.n[i], a);
+    for (int j = 0; j < 3; ++j) pl.nd[i][j] = st.d * pl.n[i][j];
   }
   pl.det = pl.eval(0, st.p[0]);
   return pl;
@@ -214,7 +224,7 @@ void collect_pieces(const Context& cx, int t, const ScaledTet<Int>& st, Pieces& 
         if (!tet_sat.meets(k, Contact::Open)) continue;
         Piece pc;
         pc.tet = t;
-        pc.k = k;
+        pc.k = k + st.offset;  // pieces carry chart coordinates
         for (int i = 0; i < 4; ++i)
           if (face_sat[i].meets(k, Contact::Open)) pc.face_mask |= 1u << i;
         for (const auto& s : taint) {
@@ -224,22 +234,18 @@ void collect_pieces(const Context& cx, int t, const ScaledTet<Int>& st, Pieces& 
           }
         }
         pc.corner_begin = static_cast<int>(out.corners.size());
+        std::array<Int, 4> f;
         for (int bits = 0; bits < 8; ++bits) {
           const Vec3i c{k[0] + (bits & 1), k[1] + ((bits >> 1) & 1), k[2] + ((bits >> 2) & 1)};
-          const IVec<Int> x = st.grid(c);
-          std::array<Int, 4> f;
-          bool inside = true;
-          for (int i = 0; i < 4 && inside; ++i) {
-            f[i] = pl.eval(i, x);
-            inside = sign_of(f[i]) >= 0;
-          }
-          if (!inside) continue;
+          pl.eval_grid(c, f);
+          if (sign_of(f[0]) < 0 || sign_of(f[1]) < 0 || sign_of(f[2]) < 0 || sign_of(f[3]) < 0)
+            continue;
           int verts[4], nv = 0;
           for (int i = 0; i < 4; ++i)
             if (sign_of(f[i]) > 0) verts[nv++] = i;
           VertexKey key;
           bool boundary = false;
-          if (!make_key(cx, t, std::span<const int>(verts, nv), c, key, boundary)) {
+          if (!make_key(cx, t, std::span<const int>(verts, nv), c + st.offset, key, boundary)) {
             pc.bad_corner = true;
             continue;
           }
@@ -304,8 +310,8 @@ void merge_degenerate(const Context& cx, int t, const ScaledTet<Int>& st, Pieces
         auto add = [&](std::initializer_list<int> verts) {
           VertexKey key;
           bool boundary = false;
-          if (make_key(cx, t, std::span<const int>(verts.begin(), verts.size()), c, key,
-                       boundary))
+          if (make_key(cx, t, std::span<const int>(verts.begin(), verts.size()), c + st.offset,
+                       key, boundary))
             found.push_back(out.nodes.get(key));
         };
         for (int i = 0; i < 4; ++i)
@@ -408,7 +414,7 @@ bool open_face_meets(const ParamMesh& pm, int t, int i, const Vec3i& k) {
     using Int = std::decay_t<decltype(st.d)>;
     const auto fp = face_points(st, i);
     if (is_zero(cross(sub(fp[1], fp[0]), sub(fp[2], fp[0])))) return false;
-    return meets_cube<Int>(fp, st.d, k, Contact::Open);
+    return meets_cube<Int>(fp, st.d, k - st.offset, Contact::Open);
   });
 }
 

@@ -120,13 +120,14 @@ TEST(Extract, RandomRechartingGivesTheSameMesh) {
   expect_unit_cubes(big.result.mesh);
 }
 
-TEST(Extract, LargeCoordinatesTakeTheGmpPathWithTheSameResult) {
+TEST(Extract, LargeCoordinatesAndDenominators) {
   const ParamMesh base = test::kuhn_box(2, 2, 1, 2);
   const Extracted ref = run(base);
   EXPECT_EQ(ref.result.stats.exact_fallback_tets, 0);
-  // Translations near 2^45 exceed the 128-bit path's bound.
+  // Translations near 2^45: each tet's chart is shifted by an integer offset first, so the
+  // 128-bit path still applies.
   const Extracted big = run(test::rechart(base, 9, std::int64_t{1} << 45));
-  EXPECT_EQ(big.result.stats.exact_fallback_tets, base.mesh.n_tets());
+  EXPECT_EQ(big.result.stats.exact_fallback_tets, 0);
   EXPECT_EQ(big.result.mesh.n_hexes(), 4);
   expect_all_checks_pass(big.report);
   auto a = ref.result.mesh.vertices, b = big.result.mesh.vertices;
@@ -134,7 +135,8 @@ TEST(Extract, LargeCoordinatesTakeTheGmpPathWithTheSameResult) {
   std::sort(a.begin(), a.end(), less);
   std::sort(b.begin(), b.end(), less);
   EXPECT_TRUE(a == b);
-  // Huge denominators: interior vertices off the grid planes moved by 3^-30.
+  // Huge denominators (3^30 > 2^36) need the GMP path: interior vertices off the grid planes
+  // moved by multiples of 3^-30.
   std::vector<Vec3Q> chart = base.chart;
   const Rational eps(1, mpz_class("205891132094649"));  // 3^30
   for (auto& u : chart) {
