@@ -152,8 +152,7 @@ Result<ExtractResult> extract_hex_mesh(const ParamMesh& igm, const ParamAnalysis
   // Step 1: pieces (positive tets) and merges (degenerate tets).
   Pieces pcs;
   pcs.tet_begin.assign(m.n_tets() + 1, 0);
-  // Oversized tets are only known after scaling; decide them first so that taint is complete.
-  std::vector<char> oversized(m.n_tets(), 0);
+  // Oversized tets are skipped like inverted ones; decide them first so that taint is complete.
   for (int t = 0; t < m.n_tets(); ++t)
     if (cx.kind(t) > 0 && tet_too_large(igm, t, options.max_cubes_per_tet)) cx.tet_skipped[t] = 1;
   mark_near_skipped(cx);
