@@ -1,3 +1,4 @@
+# One static library per stage (src/<stage>/, public header <stage>/<stage>.h), in pipeline order.
 hexquant_add_stage(core
   SOURCES core/rational.cpp core/octahedral.cpp core/predicates.cpp core/error.cpp core/log.cpp
   DEPS PkgConfig::GMPXX)
@@ -10,6 +11,15 @@ hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp gen
 hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp mc/build_patches.cpp
   mc/build_incidence.cpp mc/build_critical.cpp mc/queries.cpp mc/validate.cpp mc/validate_graph.cpp
   mc/vtk.cpp DEPS hexquant::param)
-hexquant_add_stage(cli SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp cli/cmd_generate.cpp
-  cli/cmd_refine.cpp cli/cmd_mc.cpp
-  DEPS hexquant::param hexquant::generate hexquant::mc CLI11::CLI11 nlohmann_json::nlohmann_json)
+hexquant_add_stage(extract SOURCES extract/extract.cpp extract/igm_check.cpp extract/quality.cpp
+  extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
+  DEPS hexquant::param)
+
+# The command-line interface: one cmd_<name>.cpp per command.
+set(HEXQUANT_CLI_SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_generate.cpp cli/cmd_refine.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mc.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_extract.cpp cli/extract_report.cpp)
+hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
+  DEPS hexquant::param hexquant::generate hexquant::mc hexquant::extract
+  CLI11::CLI11 nlohmann_json::nlohmann_json)

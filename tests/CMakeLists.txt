@@ -30,3 +30,6 @@ hexquant_add_test(generate SOURCES generate/test_generate.cpp generate/test_refi
   generate/test_generate_cli.cpp generate/generate_checks.cpp DEPS hexquant::generate)
 hexquant_add_test(mc SOURCES mc/test_mc_synthetic.cpp mc/test_mc_validator.cpp mc/test_mc_datasets.cpp
   mc/test_mc_cli.cpp mc/synthetic.cpp mc/mc_invariants.cpp DEPS hexquant::mc hexquant::io)
+hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.cpp
+  extract/test_writers.cpp extract/test_extract_data.cpp extract/igm_builders.cpp
+  extract/mesh_readers.cpp DEPS hexquant::extract hexquant::param)

@@ -17,6 +17,7 @@ int run(int argc, char** argv) {
   register_generate(app, commands);
   register_refine(app, commands);
   register_mc(app, commands);
+  register_extract(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

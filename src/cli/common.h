@@ -47,5 +47,6 @@ void register_info(CLI::App& app, Commands& commands);
 void register_generate(CLI::App& app, Commands& commands);
 void register_refine(CLI::App& app, Commands& commands);
 void register_mc(CLI::App& app, Commands& commands);
+void register_extract(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli
