@@ -5,5 +5,8 @@ hexquant_add_stage(mesh SOURCES mesh/tet_mesh.cpp DEPS hexquant::core)
 hexquant_add_stage(io SOURCES io/hexex.cpp DEPS hexquant::core)
 hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
   DEPS hexquant::mesh hexquant::io)
+hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamless/edges.cpp
+  seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp DEPS hexquant::param)
 hexquant_add_stage(cli SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp
-  DEPS hexquant::param CLI11::CLI11 nlohmann_json::nlohmann_json)
+  cli/cmd_sanitize.cpp
+  DEPS hexquant::param hexquant::seamless CLI11::CLI11 nlohmann_json::nlohmann_json)

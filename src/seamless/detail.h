@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// Internals of the sanitization stage (not part of the public API; see seamless.h).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/octahedral.h"
+#include "core/rational.h"
+#include "param/param.h"
+#include "seamless/seamless.h"
+
+namespace hexquant::seamless_detail {
+
+/// A face (or edge) where snapping is not unambiguous.
+struct SnapIssue {
+  enum class Kind { Rotation, Alignment, FeatureEdge };
+  Kind kind = Kind::Rotation;
+  int element = -1;          // face id (Rotation, Alignment) or edge id (FeatureEdge)
+  double best = 0, second = 0, scale = 0;
+};
+/// "rotation snapping is ambiguous at face 17 (best residual ..., second best ..., ...)".
+std::string describe(const SnapIssue& issue, const SanitizeOptions& o);
+
+/// The working parametrization: per-corner values (exact and double) in the working charts,
+/// and the snapped combinatorial data in those charts.
+struct Working {
+  std::vector<Vec3Q> value;             // 4 per tet
+  std::vector<Vec3d> value_d;           // double copy (for snapping decisions only)
+  std::vector<std::int8_t> rotation;    // per face: maps chart of tet(2f) into chart of tet(2f+1)
+  std::vector<std::int8_t> axis;        // per face: aligned axis in the chart of tet(2f), or -1
+  bool recharted = false;
+};
+
+/// Snaps the rotation of every interior face and the axis of every boundary and feature face
+/// (criterion: SanitizeOptions). Fills w.rotation and w.axis; returns the faces that fail.
+std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const SanitizeOptions& o);
+
+/// Re-charts every tet along a breadth-first spanning tree of the dual graph, so that tree faces
+/// become continuous (sanitize.md §5.2); a rigid change of chart per tet, exact.
+void recharts(const ParamMesh& pm, Working& w);
+
+/// Explicit alignment of an edge: in the chart of `tet`, both endpoints agree in the two
+/// coordinates other than `axis`.
+struct EdgeAlignment {
+  int edge = -1, tet = -1, axis = -1;
+};
+
+/// Per-edge structure of the snapped map.
+struct EdgeStructure {
+  std::vector<char> singular;               // holonomy != id, or a boundary crease/fold
+  std::vector<EdgeAlignment> constraints;   // feature edges and boundary folds (360 degrees)
+  std::vector<SnapIssue> issues;            // such edges that are not nearly axis-aligned
+};
+EdgeStructure classify_edges(const ParamMesh& pm, const Working& w, const SanitizeOptions& o);
+
+/// Explicit alignment for edge e along its dominant parametric direction in its first tet;
+/// false (and `issue`) if the edge is not nearly axis-aligned.
+bool edge_alignment(const ParamMesh& pm, const Working& w, int e, const SanitizeOptions& o,
+                    EdgeAlignment& out, SnapIssue& issue);
+
+struct SystemOptions {
+  double identity_tolerance = 0.05;
+  bool double_grid = true;
+  bool keep_untouched = true;  // isolated sectors with identical copies keep their exact value
+};
+
+/// The sheets, sectors, equations and exact solution (system.cpp).
+struct SystemSolution {
+  std::vector<Vec3Q> value;        // 4 per tet, exact, in the working charts
+  std::vector<int> face_cut_sheet;  // per face: cut sheet id or -1
+  std::vector<int> face_plane;      // per face: aligned sheet id or -1
+  int cut_faces = 0, cut_sheets = 0, boundary_sheets = 0, feature_sheets = 0;
+  int sectors = 0, nodes = 0, node_sectors = 0;
+  int equations = 0, unknowns = 0, rank = 0;
+};
+SystemSolution solve_system(const ParamMesh& pm, const Working& w,
+                            const std::vector<EdgeAlignment>& edge_constraints,
+                            const SystemOptions& o);
+
+/// Branch edges (singular, feature, non-manifold sheet crossings) and their chains.
+void count_branches(const ParamMesh& pm, const SystemSolution& s, const EdgeStructure& es,
+                    int& branch_edges, int& branches);
+
+/// Sparse homogeneous integer system sum_j a_ij x_j = 0, solved exactly: the pivot columns are
+/// chosen greedily (fewest non-zeros, then fewest occurrences, then higher priority), the free
+/// variables keep their estimates and the pivots follow by exact back-substitution.
+class ExactSystem {
+ public:
+  /// Returns the variable index.
+  int add_variable(Rational estimate, int priority);
+  /// Adds a row (column, coefficient); duplicate columns are summed, zero rows dropped.
+  void add_row(std::vector<std::pair<int, std::int64_t>> row);
+  int n_variables() const { return static_cast<int>(estimate_.size()); }
+  int n_rows() const { return static_cast<int>(rows_.size()); }
+  /// Solves; returns the rank and writes the exact value of every variable.
+  int solve(std::vector<Rational>& values);
+  /// Sets used[j] = 1 for every variable that occurs in a row.
+  void mark_used(std::vector<char>& used) const;
+
+ private:
+  std::vector<Rational> estimate_;
+  std::vector<int> priority_;
+  std::vector<std::vector<std::pair<int, Rational>>> rows_;
+};
+
+/// Rounds q to the nearest multiple of 2^exponent (ties away from zero), exactly.
+Rational round_to_grid(const Rational& q, int exponent);
+
+}  // namespace hexquant::seamless_detail

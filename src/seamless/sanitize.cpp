@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: MIT
+// Sanitization driver: check, snap, (re-chart), solve exactly, re-verify (sanitize.md §5).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "seamless/detail.h"
+
+namespace hexquant {
+namespace {
+
+using namespace seamless_detail;
+
+std::string id_list(const std::vector<int>& ids, std::size_t shown = 10) {
+  std::string s;
+  for (std::size_t i = 0; i < std::min(shown, ids.size()); ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
+  if (ids.size() > shown) s += ", ...";
+  return s;
+}
+
+Error failure(const std::string& what, std::vector<int> offending = {}) {
+  return make_error(ErrorCode::SanitizeFailed, "sanitize: " + what, std::move(offending));
+}
+
+std::string sci(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", x);
+  return buf;
+}
+
+double bbox_diagonal(const ParamMesh& pm) {
+  if (pm.chart_d.empty()) return 0;
+  Vec3d lo = pm.chart_d[0], hi = pm.chart_d[0];
+  for (const Vec3d& x : pm.chart_d) {
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], x[c]);
+      hi[c] = std::max(hi[c], x[c]);
+    }
+  }
+  return norm(hi - lo);
+}
+
+Error flipped_error(const char* whose, const SeamlessCheck& c) {
+  std::vector<int> bad = c.inverted_tets;
+  bad.insert(bad.end(), c.degenerate_tets.begin(), c.degenerate_tets.end());
+  std::string msg = std::string(whose) + " has " + std::to_string(c.inverted_tets.size()) +
+                    " flipped and " + std::to_string(c.degenerate_tets.size()) +
+                    " degenerate tets in parameter space";
+  if (!c.inverted_tets.empty()) msg += "; flipped: tet " + id_list(c.inverted_tets);
+  if (!c.degenerate_tets.empty()) msg += "; degenerate: tet " + id_list(c.degenerate_tets);
+  return failure(msg, std::move(bad));
+}
+
+Error snap_error(const std::vector<SnapIssue>& issues, const SanitizeOptions& o) {
+  std::vector<int> ids;
+  for (const SnapIssue& s : issues) ids.push_back(s.element);
+  std::string msg = "input is not nearly seamless: " + describe(issues.front(), o);
+  if (issues.size() > 1) msg += "; " + std::to_string(issues.size()) + " elements in total";
+  return failure(msg, std::move(ids));
+}
+
+// Sanitizes an input that failed the check (or is forced); `pa`/`check` describe the input.
+Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check,
+                           const SanitizeOptions& o, const Stopwatch& sw) {
+  const Logger& log = o.logger;
+  if (!input_check.inverted_tets.empty() || !input_check.degenerate_tets.empty())
+    return flipped_error("input", input_check);
+
+  Working w;
+  w.value = pm.chart;
+  w.value_d = pm.chart_d;
+  if (auto issues = snap_faces(pm, w, o); !issues.empty()) return snap_error(issues, o);
+  if (o.recharts) recharts(pm, w);
+  EdgeStructure es = classify_edges(pm, w, o);
+  if (!es.issues.empty()) return snap_error(es.issues, o);
+  log.verbose("sanitize: snapped " + std::to_string(pm.mesh.n_faces()) + " faces in " +
+              std::to_string(sw.seconds()) + " s");
+
+  SystemOptions so;
+  so.identity_tolerance = o.identity_tolerance;
+  so.double_grid = o.double_grid;
+  so.keep_untouched = !w.recharted;
+  std::vector<EdgeAlignment> constraints = es.constraints;
+  SanitizeResult res;
+  SanitizeReport& rep = res.report;
+  rep.ran = true;
+  rep.recharted = w.recharted;
+  rep.bbox_diagonal = bbox_diagonal(pm);
+  for (int round = 0;; ++round) {
+    SystemSolution sol = solve_system(pm, w, constraints, so);
+    log.verbose("sanitize: " + std::to_string(sol.cut_sheets) + " cut sheets, " +
+                std::to_string(sol.boundary_sheets + sol.feature_sheets) + " aligned sheets, " +
+                std::to_string(sol.equations) + " node equations (rank " +
+                std::to_string(sol.rank) + "), " + std::to_string(sw.seconds()) + " s");
+    ParamMesh out = pm;
+    out.chart = std::move(sol.value);
+    for (std::size_t i = 0; i < out.chart.size(); ++i) out.chart_d[i] = to_double(out.chart[i]);
+    ParamAnalysis pa = analyze(out);
+    SeamlessCheck c = check_truly_seamless(out, pa);
+    if (!c.ok()) {
+      if (!c.inverted_tets.empty() || !c.degenerate_tets.empty())
+        return flipped_error("sanitized map", c);
+      const bool only_edges = c.non_seamless_faces.empty() && c.unaligned_faces.empty() &&
+                              c.unaligned_feature_edges.empty();
+      if (round > 0 || !only_edges)
+        return failure("sanitized map fails the exact check: " + c.message(),
+                       c.non_seamless_faces.empty() ? c.unaligned_singular_edges
+                                                    : c.non_seamless_faces);
+      // Singular edges that the equations do not align (identity holonomy with a non-flat
+      // angle): align them explicitly along their dominant direction and solve once more.
+      std::vector<int> edges = c.unaligned_singular_edges;
+      edges.insert(edges.end(), c.undecided_edges.begin(), c.undecided_edges.end());
+      for (int e : edges) {
+        EdgeAlignment a;
+        SnapIssue issue;
+        if (!edge_alignment(pm, w, e, o, a, issue)) return snap_error({issue}, o);
+        constraints.push_back(a);
+      }
+      rep.extra_edge_constraints = static_cast<int>(edges.size());
+      log.info("sanitize: aligning " + std::to_string(edges.size()) +
+               " singular edges explicitly and solving again");
+      continue;
+    }
+    rep.cut_faces = sol.cut_faces;
+    rep.cut_sheets = sol.cut_sheets;
+    rep.boundary_sheets = sol.boundary_sheets;
+    rep.feature_sheets = sol.feature_sheets;
+    rep.sectors = sol.sectors;
+    rep.nodes = sol.nodes;
+    rep.node_sectors = sol.node_sectors;
+    rep.equations = sol.equations;
+    rep.unknowns = sol.unknowns;
+    rep.rank = sol.rank;
+    count_branches(pm, sol, es, rep.branch_edges, rep.branches);
+    // Displacement against the input in the same (possibly re-charted, i.e. rigidly moved) chart.
+    Rational d;
+    for (std::size_t i = 0; i < out.chart.size(); ++i) {
+      double sq = 0;
+      for (int k = 0; k < 3; ++k) {
+        d = out.chart[i][k] - w.value[i][k];
+        const double dd = d.get_d();
+        sq += dd * dd;
+      }
+      rep.max_displacement = std::max(rep.max_displacement, std::sqrt(sq));
+    }
+    rep.max_displacement_relative =
+        rep.bbox_diagonal > 0 ? rep.max_displacement / rep.bbox_diagonal : 0;
+    rep.double_exact = is_double_exact(out);
+    rep.verification = std::move(c);
+    res.mesh = std::move(out);
+    res.analysis = std::move(pa);
+    break;
+  }
+  rep.already_seamless = input_check.ok();
+  rep.seconds = sw.seconds();
+  log.info("sanitize: ran, max displacement " + sci(rep.max_displacement) + " (" +
+           sci(rep.max_displacement_relative) + " of bbox), " + std::to_string(rep.sheets()) +
+           " sheets, " + std::to_string(rep.nodes) + " nodes, " + std::to_string(rep.seconds) +
+           " s");
+  return res;
+}
+
+}  // namespace
+
+Result<SanitizeResult> sanitize(const ParamMesh& pm, const SanitizeOptions& o) {
+  Stopwatch sw;
+  ParamAnalysis pa = analyze(pm);
+  SeamlessCheck check = check_truly_seamless(pm, pa);
+  if (check.ok() && !o.force) {
+    SanitizeResult res;
+    res.mesh = pm;
+    res.analysis = std::move(pa);
+    SanitizeReport& rep = res.report;
+    rep.already_seamless = true;
+    rep.bbox_diagonal = bbox_diagonal(pm);
+    rep.double_exact = is_double_exact(pm);
+    rep.verification = std::move(check);
+    rep.seconds = sw.seconds();
+    return res;
+  }
+  if (!check.ok()) o.logger.verbose("sanitize: input is not truly seamless: " + check.message());
+  return run(pm, check, o, sw);
+}
+
+std::string SanitizeSummary::line() const {
+  char buf[160];
+  if (ran) {
+    std::snprintf(buf, sizeof buf, "sanitize: ran, max displacement %.2g (%.2g of bbox), %.2f s",
+                  max_displacement, max_displacement_relative, seconds);
+  } else {
+    std::snprintf(buf, sizeof buf, "sanitize: skipped (already truly seamless), %.2f s", seconds);
+  }
+  return buf;
+}
+
+Result<SanitizeSummary> ensure_truly_seamless(ParamMesh& pm, const SanitizeOptions& o,
+                                              ParamAnalysis* analysis) {
+  Stopwatch sw;
+  ParamAnalysis pa = analyze(pm);
+  SeamlessCheck check = check_truly_seamless(pm, pa);
+  SanitizeSummary s;
+  if (check.ok() && !o.force) {
+    if (analysis) *analysis = std::move(pa);
+    s.seconds = sw.seconds();
+    return s;
+  }
+  auto r = run(pm, check, o, sw);
+  if (!r) return r.error();
+  s.ran = true;
+  s.max_displacement = r->report.max_displacement;
+  s.max_displacement_relative = r->report.max_displacement_relative;
+  s.seconds = r->report.seconds;
+  pm = std::move(r->mesh);
+  if (analysis) *analysis = std::move(r->analysis);
+  return s;
+}
+
+bool is_double_exact(const ParamMesh& pm) {
+  for (const Vec3Q& x : pm.chart) {
+    for (int c = 0; c < 3; ++c) {
+      const double d = x[c].get_d();
+      if (!std::isfinite(d) || Rational(d) != x[c]) return false;
+    }
+  }
+  return true;
+}
+
+std::string exact_decimal(const Rational& q) {
+  const mpz_class& den = q.get_den();
+  if (mpz_popcount(den.get_mpz_t()) != 1)
+    throw std::invalid_argument("exact_decimal: denominator is not a power of two");
+  const unsigned long k = mpz_scan1(den.get_mpz_t(), 0);
+  mpz_class five;
+  mpz_ui_pow_ui(five.get_mpz_t(), 5, k);
+  const mpz_class scaled = abs(q.get_num()) * five;  // |q| = scaled / 10^k
+  std::string digits = scaled.get_str();
+  std::string out = sgn(q) < 0 ? "-" : "";
+  if (k == 0) return out + digits;
+  if (digits.size() <= k) digits.insert(0, k + 1 - digits.size(), '0');
+  std::string frac = digits.substr(digits.size() - k);
+  while (!frac.empty() && frac.back() == '0') frac.pop_back();
+  out += digits.substr(0, digits.size() - k);
+  if (!frac.empty()) out += "." + frac;
+  return out;
+}
+
+}  // namespace hexquant
