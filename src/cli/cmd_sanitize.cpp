@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // hexquant sanitize IN -o OUT: make a floating-point seamless map truly seamless (exactly).
 #include <cstdio>
+#include <stdexcept>
 
 #include "cli/common.h"
 #include "io/hexex.h"
@@ -21,8 +22,13 @@ struct SanitizeCmdOptions {
 std::string format_decimal(const HexexFile& f) {
   const std::string text = format_hexex(f, {});
   // Lines: vertex count, positions, tet count, tets, then walls/features unchanged.
-  std::size_t pos = 0;
-  for (std::size_t line = 0; line < f.positions.size() + 2; ++line) pos = text.find('\n', pos) + 1;
+  std::size_t pos = 0, count_line = 0;
+  for (std::size_t line = 0; line < f.positions.size() + 2; ++line) {
+    count_line = pos;
+    pos = text.find('\n', pos) + 1;
+  }
+  if (text.compare(count_line, pos - 1 - count_line, std::to_string(f.tets.size())) != 0)
+    throw std::logic_error("format_decimal: unexpected .hexex layout");
   std::size_t end = pos;
   for (std::size_t line = 0; line < f.tets.size(); ++line) end = text.find('\n', end) + 1;
   std::string out = text.substr(0, pos);
@@ -94,7 +100,7 @@ void print_table(const Json& j) {
   for (const char* k : {"max_displacement", "max_displacement_relative", "sheets", "cut_sheets",
                         "boundary_sheets", "feature_sheets", "cut_faces", "branches",
                         "branch_edges", "nodes", "node_sectors", "equations", "unknowns", "rank",
-                        "double_exact", "valid", "seconds"}) {
+                        "double_exact", "valid", "seconds", "total_seconds"}) {
     row(k, j[k].dump());
   }
   row("verification", j["verification"].get<std::string>());
@@ -131,7 +137,7 @@ int run_sanitize(SanitizeCmdOptions& o) {
         o.common, j);
   }
   if (!written) return report_error(written.error(), o.common, j);
-  j["seconds"] = total.seconds();
+  j["total_seconds"] = total.seconds();
   if (o.common.json) {
     print_json(j);
   } else {

@@ -39,8 +39,9 @@ struct Working {
 std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const SanitizeOptions& o);
 
 /// Re-charts every tet along a breadth-first spanning tree of the dual graph, so that tree faces
-/// become continuous (sanitize.md §5.2); a rigid change of chart per tet, exact.
-void recharts(const ParamMesh& pm, Working& w);
+/// become continuous (sanitize.md §5.2); a rigid change of chart per tet, exact. Steps across
+/// faces that are continuous by the identity_tolerance criterion are exactly the identity.
+void recharts(const ParamMesh& pm, Working& w, double identity_tolerance);
 
 /// Explicit alignment of an edge: in the chart of `tet`, both endpoints agree in the two
 /// coordinates other than `axis`.

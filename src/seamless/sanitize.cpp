@@ -71,7 +71,7 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
   w.value = pm.chart;
   w.value_d = pm.chart_d;
   if (auto issues = snap_faces(pm, w, o); !issues.empty()) return snap_error(issues, o);
-  if (o.recharts) recharts(pm, w);
+  if (o.recharts) recharts(pm, w, o.identity_tolerance);
   EdgeStructure es = classify_edges(pm, w, o);
   if (!es.issues.empty()) return snap_error(es.issues, o);
   log.verbose("sanitize: snapped " + std::to_string(pm.mesh.n_faces()) + " faces in " +
@@ -122,6 +122,12 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
                " singular edges explicitly and solving again");
       continue;
     }
+    const int interior = pm.mesh.n_faces() - pm.mesh.n_boundary_faces();
+    if (!w.recharted && 2 * sol.cut_faces > interior) {
+      log.info("sanitize: " + std::to_string(sol.cut_faces) + " of " + std::to_string(interior) +
+               " interior faces are cut faces (many small charts); re-charting (--recharts) "
+               "would make the system much smaller");
+    }
     rep.cut_faces = sol.cut_faces;
     rep.cut_sheets = sol.cut_sheets;
     rep.boundary_sheets = sol.boundary_sheets;
@@ -134,16 +140,9 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
     rep.rank = sol.rank;
     count_branches(pm, sol, es, rep.branch_edges, rep.branches);
     // Displacement against the input in the same (possibly re-charted, i.e. rigidly moved) chart.
-    Rational d;
-    for (std::size_t i = 0; i < out.chart.size(); ++i) {
-      double sq = 0;
-      for (int k = 0; k < 3; ++k) {
-        d = out.chart[i][k] - w.value[i][k];
-        const double dd = d.get_d();
-        sq += dd * dd;
-      }
-      rep.max_displacement = std::max(rep.max_displacement, std::sqrt(sq));
-    }
+    // (In doubles: a measurement, accurate to ~1e-16 of the parameter magnitude.)
+    for (std::size_t i = 0; i < out.chart.size(); ++i)
+      rep.max_displacement = std::max(rep.max_displacement, norm(out.chart_d[i] - w.value_d[i]));
     rep.max_displacement_relative =
         rep.bbox_diagonal > 0 ? rep.max_displacement / rep.bbox_diagonal : 0;
     rep.double_exact = is_double_exact(out);

@@ -22,7 +22,10 @@
 // independently chosen copies meet: singular and feature curves, sheet crossings). They form the
 // small integer system over node-sector unknowns, sheet translations and plane values, solved by
 // exact rational elimination with the free variables kept at their input values. Singular-edge
-// alignment (S) follows from (T): both endpoints are fixed points of the holonomy.
+// alignment (S) follows from (T) (both endpoints are fixed points of the holonomy) and from (B)
+// at boundary creases; feature edges and boundary folds (full turns) get explicit (E)
+// equations, and a singular edge that the equations leave unaligned (identity holonomy with a
+// non-flat angle) is aligned explicitly in a second solve.
 // Every result is re-verified exactly; one that fails is an error, never a success.
 #pragma once
 
@@ -115,7 +118,7 @@ struct SanitizeReport {
   int rank = 0;            ///< rank of the node system (free variables = unknowns - rank)
   int extra_edge_constraints = 0;  ///< edges aligned in a second round (see sanitize.cpp)
   bool double_exact = false;       ///< every sanitized value is exactly a double
-  double seconds = 0;
+  double seconds = 0;  ///< of the whole call (check included)
   SeamlessCheck verification;  ///< exact re-verification of the result (ok() on success)
 };
 

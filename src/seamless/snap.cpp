@@ -116,7 +116,7 @@ std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const Sanitiz
   return issues;
 }
 
-void recharts(const ParamMesh& pm, Working& w) {
+void recharts(const ParamMesh& pm, Working& w, double identity_tolerance) {
   const TetMesh& m = pm.mesh;
   const int nt = m.n_tets();
   std::vector<Transition> phi(nt);
@@ -139,13 +139,25 @@ void recharts(const ParamMesh& pm, Working& w) {
         const Rotation r = (h & 1) == 0 ? rf.inverse() : rf;
         // Translation: mean of the three vertex estimates, rounded to a double (any exact
         // value gives an exact rigid change of chart; the mean keeps tree faces near-continuous).
+        // Across a continuous face the step is exactly the identity, so that estimation noise
+        // does not accumulate along tree paths inside a chart.
         Vec3d tr{0, 0, 0};
-        for (int v : m.face_vertices(f)) {
-          tr += w.value_d[4 * static_cast<std::size_t>(t) + m.local_vertex(t, v)] -
-                r.apply(w.value_d[4 * static_cast<std::size_t>(t2) + m.local_vertex(t2, v)]);
+        double moved = 0, scale = 0;
+        const auto& fv = m.face_vertices(f);
+        for (int k = 0; k < 3; ++k) {
+          const Vec3d& a = w.value_d[4 * static_cast<std::size_t>(t) + m.local_vertex(t, fv[k])];
+          const Vec3d& b = w.value_d[4 * static_cast<std::size_t>(t2) + m.local_vertex(t2, fv[k])];
+          const Vec3d d = a - r.apply(b);
+          tr += d;
+          for (int c = 0; c < 3; ++c) moved = std::max(moved, std::fabs(d[c]));
+          const Vec3d& a1 =
+              w.value_d[4 * static_cast<std::size_t>(t) + m.local_vertex(t, fv[(k + 1) % 3])];
+          scale = std::max(scale, norm(a1 - a));
         }
-        const Transition step{r, {from_double(tr[0] / 3), from_double(tr[1] / 3),
-                                  from_double(tr[2] / 3)}};
+        Transition step{r, {}};
+        if (!(r.is_identity() && moved <= identity_tolerance * scale)) {
+          step.translation = {from_double(tr[0] / 3), from_double(tr[1] / 3), from_double(tr[2] / 3)};
+        }
         phi[t2] = step.then(phi[t]);
         seen[t2] = 1;
         queue.push(t2);

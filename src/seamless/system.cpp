@@ -439,14 +439,14 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
     if (e.vu >= 0) is_node[e.vu] = 1;
     if (e.vw >= 0) is_node[e.vw] = 1;
   }
-  std::vector<Rational> var_value;
-  sol.rank = system.solve(var_value);
-  sol.equations = system.n_rows();
   {
     std::vector<char> used(system.n_variables(), 0);
     system.mark_used(used);
     sol.unknowns = static_cast<int>(std::count(used.begin(), used.end(), 1));
   }
+  sol.equations = system.n_rows();
+  std::vector<Rational> var_value;
+  sol.rank = system.solve(var_value);
 
   // --- Evaluate every node, then every corner.
   std::vector<Rational> node_value(n_nodes);

@@ -89,14 +89,14 @@ ParamMesh box_grid(int nx, int ny, int nz, double warp) {
   return build(std::move(pos), std::move(tets), std::move(chart));
 }
 
-ParamMesh wedge_prism(int wedges, int n, int layers) {
+ParamMesh wedge_prism(int wedges, int n, int layers, bool slit) {
   std::map<std::tuple<int, int, int, int>, int> ids;
   std::vector<Vec3d> pos;
   auto vertex = [&](int w, int i, int j, int l) {
     std::tuple<int, int, int, int> key{w, i, j, l};
     if (i == 0 && j == 0) {
       key = {-1, 0, 0, l};
-    } else if (i == 0) {  // wedge w's v-axis is wedge w+1's u-axis
+    } else if (i == 0 && !(slit && w + 1 == wedges)) {  // wedge w's v-axis is wedge w+1's u-axis
       key = {(w + 1) % wedges, j, 0, l};
     }
     auto [it, inserted] = ids.try_emplace(key, static_cast<int>(pos.size()));

@@ -18,8 +18,10 @@ ParamMesh box_grid(int nx, int ny, int nz, double warp = 0.0);
 
 /// A prism around the z axis made of `wedges` quadrants [0,n]^2 x [0,layers] (each a box grid),
 /// glued along their sides with quarter turns about z: the z axis is an interior singular edge
-/// chain of valence `wedges` (3 or 5; 4 is regular).
-ParamMesh wedge_prism(int wedges, int n, int layers);
+/// chain of valence `wedges` (3, 5, ...; 4 is regular; 8 has identity holonomy). With `slit`
+/// the last and first wedge are not glued: the z axis becomes a boundary edge chain of
+/// `wedges` quarter turns (4: a full-turn fold).
+ParamMesh wedge_prism(int wedges, int n, int layers, bool slit = false);
 
 /// Re-expresses the charts of `regions` connected groups of tets (grown by BFS from random seeds;
 /// regions <= 0: every tet on its own) by random rotations of Oct and dyadic translations.

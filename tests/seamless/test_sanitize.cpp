@@ -135,6 +135,32 @@ TEST(Sanitize, SingularPrismsWithNoise) {
   }
 }
 
+TEST(Sanitize, BoundaryFoldIsAlignedExplicitly) {
+  // A slit prism: the z axis is a boundary edge chain of 4 quarter turns (a full-turn fold),
+  // seen by a single boundary plane per side, so its alignment needs an explicit constraint.
+  const ParamMesh exact = test::wedge_prism(4, 3, 2, /*slit=*/true);
+  ASSERT_EQ(test::singular_valences(analyze(exact)).at({true, 4}), 2);
+  const ParamMesh noisy = test::perturb(exact, 1e-7, 15);
+  auto r = sanitize(noisy);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  expect_sanitized(exact, noisy, *r, "slit prism");
+  EXPECT_EQ(r->report.extra_edge_constraints, 0);
+}
+
+TEST(Sanitize, IdentityHolonomySingularEdgeIsAlignedInASecondRound) {
+  // Eight quarter wedges: the z axis turns twice around (8 quarter turns) with identity
+  // holonomy, so the transitions do not pin it to a line; the check finds it unaligned after the
+  // first solve and the second round aligns it explicitly.
+  const ParamMesh exact = test::wedge_prism(8, 2, 2);
+  const auto pa0 = analyze(exact);
+  ASSERT_EQ(test::singular_valences(pa0).at({false, 8}), 2);
+  const ParamMesh noisy = test::perturb(exact, 1e-7, 16);
+  auto r = sanitize(noisy);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  expect_sanitized(exact, noisy, *r, "8-wedge prism");
+  EXPECT_EQ(r->report.extra_edge_constraints, 2);
+}
+
 TEST(Sanitize, ScrambledChartsWithNoise) {
   // Random rotations + dyadic translations per region and per tet: the map stays exactly
   // seamless with many more non-identity transitions.

@@ -1,0 +1,216 @@
+// SPDX-License-Identifier: MIT
+// Benchmark of sanitization: the exact check on exact inputs (the no-op path) and sanitizing
+// perturbed floating-point versions of real and synthetic maps. Prints tables with medians.
+//
+//   bench_sanitize [--reps N] [--quick] [--data DIR]
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "seamless/seamless.h"
+#include "seamless/synthetic.h"
+
+namespace {
+
+using namespace hexquant;
+
+// Process CPU time: the machine may be shared, and the stage is single-threaded.
+class CpuTimer {
+ public:
+  CpuTimer() { reset(); }
+  void reset() { start_ = now(); }
+  double seconds() const { return now() - start_; }
+
+ private:
+  static double now() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  double start_;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+std::string short_name(const std::string& path) {
+  std::string s = std::filesystem::path(path).stem().string();
+  return s.size() > 34 ? s.substr(0, 16) + ".." + s.substr(s.size() - 16) : s;
+}
+
+struct Options {
+  int reps = 3;
+  bool quick = false;
+  std::string data = HEXQUANT_DATA_DIR;
+};
+
+void bench_check(const Options& o, std::vector<std::string> files) {
+  std::printf("\n== exact check + no-op sanitize on exact inputs (CPU seconds, median of %d) ==\n", o.reps);
+  std::printf("%-36s %7s %9s %9s %10s %8s\n", "file", "tets", "load s", "check s", "us/tet",
+              "no-op?");
+  std::vector<double> per_tet;
+  double total_check = 0, total_load = 0;
+  for (const auto& f : files) {
+    CpuTimer sw;
+    auto pm = load_param_mesh(f);
+    const double load = sw.seconds();
+    if (!pm) {
+      std::printf("%-36s error: %s\n", short_name(f).c_str(), pm.error().message.c_str());
+      continue;
+    }
+    std::vector<double> t;
+    bool noop = true;
+    for (int r = 0; r < o.reps; ++r) {
+      sw.reset();
+      auto res = sanitize(*pm);
+      t.push_back(sw.seconds());
+      noop = noop && res.ok() && !res->report.ran && res->report.verification.ok();
+    }
+    const double m = median(t);
+    const int n = pm->mesh.n_tets();
+    per_tet.push_back(1e6 * m / n);
+    total_check += m;
+    total_load += load;
+    std::printf("%-36s %7d %9.3f %9.3f %10.2f %8s\n", short_name(f).c_str(), n, load, m,
+                1e6 * m / n, noop ? "yes" : "NO");
+  }
+  std::printf("%-36s %7s %9.2f %9.2f %10.2f   (median us/tet; check/load ratio %.2f)\n",
+              "total", "", total_load, total_check, median(per_tet),
+              total_load > 0 ? total_check / total_load : 0);
+}
+
+struct Case {
+  std::string name;
+  ParamMesh exact;
+};
+
+void bench_sanitize(const Options& o, const std::vector<Case>& cases) {
+  std::printf("\n== sanitize perturbed maps (CPU seconds, median of %d; noise relative to the parametric "
+              "bbox; x check = time / time of the exact check) ==\n",
+              o.reps);
+  std::printf("%-24s %7s %7s %3s %8s %9s %9s %9s %6s %6s %6s %6s %6s %5s\n", "map", "tets",
+              "noise", "rc", "sec", "us/tet", "x check", "max disp", "cutf", "sheets", "branch",
+              "nodes", "eqs", "valid");
+  for (const Case& c : cases) {
+    // The cost of the check alone, for the ratio.
+    std::vector<double> tc;
+    for (int r = 0; r < o.reps; ++r) {
+      CpuTimer sw;
+      const ParamAnalysis pa = analyze(c.exact);
+      (void)check_truly_seamless(c.exact, pa);
+      tc.push_back(sw.seconds());
+    }
+    const double check_s = median(tc);
+    for (double noise : {1e-9, 1e-7}) {
+      for (bool recharts : {false, true}) {
+        if (o.quick && recharts) continue;
+        const ParamMesh noisy = test::perturb(c.exact, noise, 1234);
+        SanitizeOptions so;
+        so.recharts = recharts;
+        std::vector<double> t;
+        SanitizeReport rep;
+        bool ok = true;
+        std::string err;
+        for (int r = 0; r < o.reps; ++r) {
+          CpuTimer sw;
+          auto res = sanitize(noisy, so);
+          t.push_back(sw.seconds());
+          ok = ok && res.ok();
+          if (res.ok()) {
+            rep = res->report;
+          } else {
+            err = res.error().message;
+          }
+        }
+        const double m = median(t);
+        const int n = c.exact.mesh.n_tets();
+        if (!ok) {
+          std::printf("%-24s %7d %7.0e %3d  error: %.90s\n", c.name.c_str(), n, noise, recharts,
+                      err.c_str());
+          continue;
+        }
+        std::printf("%-24s %7d %7.0e %3d %8.3f %9.2f %9.2f %9.2e %6d %6d %6d %6d %6d %5s\n",
+                    c.name.c_str(), n, noise, recharts, m, 1e6 * m / n, m / check_s,
+                    rep.max_displacement_relative, rep.cut_faces, rep.sheets(), rep.branches,
+                    rep.nodes, rep.equations, rep.verification.ok() ? "yes" : "NO");
+      }
+    }
+  }
+}
+
+void bench_scaling(const Options& o) {
+  std::printf("\n== scaling: scrambled box grids (40 chart regions), noise 1e-8 (CPU seconds, median of "
+              "%d) ==\n",
+              o.reps);
+  std::printf("%-10s %8s %9s %9s %11s %7s %6s\n", "grid", "tets", "sec", "us/tet", "vs smallest",
+              "sheets", "eqs");
+  double base = 0;
+  for (int n : o.quick ? std::vector<int>{6, 12} : std::vector<int>{8, 16, 24}) {
+    const ParamMesh noisy = test::perturb(test::scramble(test::box_grid(n, n, n, 0.1), 40, 77),
+                                          1e-8, 5);
+    std::vector<double> t;
+    SanitizeReport rep;
+    for (int r = 0; r < o.reps; ++r) {
+      CpuTimer sw;
+      auto res = sanitize(noisy);
+      t.push_back(sw.seconds());
+      if (res.ok()) rep = res->report;
+    }
+    const double us = 1e6 * median(t) / noisy.mesh.n_tets();
+    if (base == 0) base = us;
+    std::printf("%3d^3      %8d %9.3f %9.2f %11.2f %7d %6d\n", n, noisy.mesh.n_tets(), median(t),
+                us, us / base, rep.sheets(), rep.equations);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) {
+      o.reps = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--quick")) {
+      o.quick = true;
+      o.reps = 1;
+    } else if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
+      o.data = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: bench_sanitize [--reps N] [--quick] [--data DIR]\n");
+      return 64;
+    }
+  }
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  const fs::path samples = fs::path(o.data) / "mc3d-samples";
+  if (fs::is_directory(samples)) {
+    for (const auto& e : fs::recursive_directory_iterator(samples))
+      if (e.path().extension() == ".hexex") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+  }
+  for (const char* f : {"mc3d-tests/hand.hexex", "mc3d-tests/fancy_ring.hexex"})
+    if (fs::exists(fs::path(o.data) / f)) files.push_back((fs::path(o.data) / f).string());
+  if (o.quick && files.size() > 4) files.erase(files.begin() + 2, files.end() - 2);
+  bench_check(o, files);
+
+  std::vector<Case> cases;
+  for (const char* f : {"mc3d-tests/hand.hexex", "mc3d-tests/fancy_ring.hexex",
+                        "mc3d-samples/hex-me/s01b_cube_MC.hexex",
+                        "mc3d-samples/hex-me/s13u_cube_rounded_2_MC.hexex",
+                        "mc3d-samples/singularity-constrained-fields/broken_bullet_MC.hexex"}) {
+    if (o.quick && cases.size() == 2) break;
+    auto pm = load_param_mesh((fs::path(o.data) / f).string());
+    if (pm) cases.push_back({short_name(f), std::move(pm).value()});
+  }
+  cases.push_back({"prism5 scrambled/tet", test::scramble(test::wedge_prism(5, 4, 4), 0, 3)});
+  bench_sanitize(o, cases);
+  bench_scaling(o);
+  return 0;
+}
