@@ -2,6 +2,7 @@
 // Internals of the sanitization stage (not part of the public API; see seamless.h).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -37,6 +38,23 @@ struct Working {
 /// Snaps the rotation of every interior face and the axis of every boundary and feature face
 /// (criterion: SanitizeOptions). Fills w.rotation and w.axis; returns the faces that fail.
 std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const SanitizeOptions& o);
+
+/// Interior faces that two or more rotations fit nearly equally (needles) take the candidate
+/// under which the most of their interior edges have identity holonomy (with the rotations of the
+/// other faces, decided first), repeatedly; a tie leaves the face undecided. `candidates` lists
+/// each face's rotations within the snapping tolerance, best first. Returns the undecided faces.
+std::vector<SnapIssue> resolve_rotations(const ParamMesh& pm, Working& w,
+                                         const std::vector<SnapIssue>& pending,
+                                         const std::vector<std::vector<int>>& candidates);
+
+/// Boundary faces whose two least varying coordinates are both nearly constant (needles) take
+/// the axis of an already decided boundary neighbour on the same plane (same transported axis
+/// and outward normal across their common edge), repeatedly; `var` holds each face's variation
+/// per axis. Returns the faces that no neighbour decides.
+std::vector<SnapIssue> resolve_alignments(const ParamMesh& pm, Working& w,
+                                          const std::vector<SnapIssue>& pending,
+                                          const std::vector<std::array<double, 3>>& var,
+                                          const SanitizeOptions& o);
 
 /// Re-charts every tet along a breadth-first spanning tree of the dual graph, so that tree faces
 /// become continuous (sanitize.md §5.2); a rigid change of chart per tet, exact. Steps across

@@ -20,18 +20,144 @@ const Vec3d& corner_d(const TetMesh& m, const Working& w, int t, int v) {
   return w.value_d[4 * static_cast<std::size_t>(t) + m.local_vertex(t, v)];
 }
 
-// Outward parametric normal of boundary face f along its snapped axis, in the chart of its tet:
-// +1 or -1 (the opposite vertex lies on the inner side).
-int outward_sign(const TetMesh& m, const Working& w, int f) {
+// Outward parametric normal of boundary face f along `axis`, in the chart of its tet: +1 or -1
+// (the opposite vertex lies on the inner side).
+int outward_sign(const TetMesh& m, const Working& w, int f, int axis) {
   const int t = m.halfface_tet(2 * f);
-  const int axis = w.axis[f];
   const double opposite = w.value_d[4 * static_cast<std::size_t>(t) + m.halfface_local(2 * f)][axis];
   double plane = 0;
   for (int v : m.face_vertices(f)) plane += corner_d(m, w, t, v)[axis];
   return opposite > plane / 3 ? -1 : 1;
 }
 
+// Rotation mapping the chart of the tet at the other end of boundary edge e's fan into the
+// chart of the tet of boundary face f; writes that other boundary face. False if f is not an
+// end face of the fan.
+bool across_boundary_edge(const TetMesh& m, const Working& w, int e, int f, int& other,
+                          Rotation& to_f) {
+  const auto tets = m.edge_tets(e);
+  const auto faces = m.edge_faces(e);
+  Rotation acc = Rotation::identity();  // chart of tets.back() -> chart of tets.front()
+  for (std::size_t k = 0; k + 1 < tets.size(); ++k)
+    acc = acc * halfface_rotation(w, halfface_in(m, faces[k + 1], tets[k])).inverse();
+  if (faces.front() == f) {
+    other = faces.back();
+    to_f = acc;
+  } else if (faces.back() == f) {
+    other = faces.front();
+    to_f = acc.inverse();
+  } else {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+std::vector<SnapIssue> resolve_rotations(const ParamMesh& pm, Working& w,
+                                         const std::vector<SnapIssue>& pending,
+                                         const std::vector<std::vector<int>>& candidates) {
+  const TetMesh& m = pm.mesh;
+  std::vector<char> decided(m.n_faces(), 1);
+  for (const SnapIssue& p : pending) decided[p.element] = 0;
+  auto identity_holonomy = [&](int e) {
+    const auto tets = m.edge_tets(e);
+    const auto faces = m.edge_faces(e);
+    Rotation acc = Rotation::identity();
+    for (std::size_t k = 0; k < tets.size(); ++k)
+      acc = acc * halfface_rotation(w, halfface_in(m, faces[(k + 1) % faces.size()], tets[k])).inverse();
+    return acc.is_identity();
+  };
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      const int f = pending[i].element;
+      if (decided[f]) continue;
+      // Interior edges of f whose other faces are all decided.
+      std::vector<int> edges;
+      const auto& fv = m.face_vertices(f);
+      for (int k = 0; k < 3; ++k) {
+        const int e = m.find_edge(fv[k], fv[(k + 1) % 3]);
+        if (m.is_boundary_edge(e)) continue;
+        bool ready = true;
+        for (int g : m.edge_faces(e)) ready = ready && (g == f || decided[g]);
+        if (ready) edges.push_back(e);
+      }
+      if (edges.empty()) continue;
+      int best = -1, best_votes = -1;
+      bool tie = false;
+      for (int r : candidates[i]) {
+        w.rotation[f] = static_cast<std::int8_t>(r);
+        int votes = 0;
+        for (int e : edges) votes += identity_holonomy(e);
+        if (votes > best_votes) {
+          best = r;
+          best_votes = votes;
+          tie = false;
+        } else if (votes == best_votes) {
+          tie = true;
+        }
+      }
+      w.rotation[f] = static_cast<std::int8_t>(best);
+      if (!tie && best_votes > 0) {
+        decided[f] = 1;
+        progress = true;
+      }
+    }
+  }
+  std::vector<SnapIssue> unresolved;
+  for (std::size_t i = 0; i < pending.size(); ++i) {
+    if (decided[pending[i].element]) continue;
+    unresolved.push_back(pending[i]);
+    w.rotation[pending[i].element] = static_cast<std::int8_t>(candidates[i].front());
+  }
+  return unresolved;
+}
+
+std::vector<SnapIssue> resolve_alignments(const ParamMesh& pm, Working& w,
+                                          const std::vector<SnapIssue>& pending,
+                                          const std::vector<std::array<double, 3>>& var,
+                                          const SanitizeOptions& o) {
+  const TetMesh& m = pm.mesh;
+  std::vector<char> decided(m.n_faces(), 1);
+  for (const SnapIssue& p : pending) decided[p.element] = 0;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      const int f = pending[i].element;
+      if (decided[f]) continue;
+      std::array<int, 3> votes{0, 0, 0};
+      const auto& fv = m.face_vertices(f);
+      for (int k = 0; k < 3; ++k) {
+        const int e = m.find_edge(fv[k], fv[(k + 1) % 3]);
+        int g;
+        Rotation to_f;
+        if (!m.is_boundary_edge(e) || !across_boundary_edge(m, w, e, f, g, to_f)) continue;
+        if (!decided[g] || w.axis[g] < 0) continue;
+        int sign;
+        const int slot = to_f.image_of_axis(w.axis[g], sign);
+        if (!(var[i][slot] <= o.snap_tolerance * pending[i].scale)) continue;
+        if (sign * outward_sign(m, w, g, w.axis[g]) != outward_sign(m, w, f, slot)) continue;
+        ++votes[slot];  // g lies on the same plane as f would with axis `slot`
+      }
+      int best = -1;
+      for (int c = 0; c < 3; ++c) {
+        if (votes[c] > 0 && (best < 0 || votes[c] > votes[best] ||
+                             (votes[c] == votes[best] && var[i][c] < var[i][best])))
+          best = c;
+      }
+      if (best >= 0) {
+        w.axis[f] = static_cast<std::int8_t>(best);
+        decided[f] = 1;
+        progress = true;
+      }
+    }
+  }
+  std::vector<SnapIssue> unresolved;
+  for (const SnapIssue& p : pending)
+    if (!decided[p.element]) unresolved.push_back(p);
+  return unresolved;
+}
 
 bool edge_alignment(const ParamMesh& pm, const Working& w, int e, const SanitizeOptions& o,
                     EdgeAlignment& out, SnapIssue& issue) {
@@ -76,7 +202,7 @@ EdgeStructure classify_edges(const ParamMesh& pm, const Working& w, const Saniti
       const int slot = acc.image_of_axis(w.axis[f1], sign);
       if (slot != w.axis[f0]) {
         es.singular[e] = 1;  // crease: two aligned planes meet along the edge
-      } else if (sign * outward_sign(m, w, f1) != outward_sign(m, w, f0)) {
+      } else if (sign * outward_sign(m, w, f1, w.axis[f1]) != outward_sign(m, w, f0, w.axis[f0])) {
         es.singular[e] = 1;  // fold (full turn): one plane only, so align the edge explicitly
         needs_constraint = true;
       }

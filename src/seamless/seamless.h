@@ -84,6 +84,10 @@ struct SanitizeOptions {
   /// variation (max - min over the three vertices) must vary by <= snap_tolerance * L and the
   /// second least by >= snap_margin times that. Feature edges: the off-axis extent must be
   /// <= snap_tolerance times the edge length. Violations fail with "not nearly seamless".
+  /// Exception for needle faces (within tolerance but below the margin: two candidates fit
+  /// nearly equally): an interior face takes the candidate rotation under which most of its
+  /// interior edges close with identity holonomy, a boundary face the axis of a decided
+  /// neighbour on the same plane; only faces that no neighbour decides fail.
   double snap_tolerance = 0.05;
   double snap_margin = 10.0;
   /// An interior face with identity rotation is continuous when every vertex moves by at most

@@ -53,7 +53,9 @@ std::string describe(const SnapIssue& s, const SanitizeOptions& o) {
 
 std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const SanitizeOptions& o) {
   const TetMesh& m = pm.mesh;
-  std::vector<SnapIssue> issues;
+  std::vector<SnapIssue> issues, pending, pending_rotation;
+  std::vector<std::array<double, 3>> pending_var;
+  std::vector<std::vector<int>> rotation_candidates;
   w.rotation.assign(m.n_faces(), 0);
   w.axis.assign(m.n_faces(), -1);
   auto corner = [&](int t, int v) -> const Vec3d& {
@@ -72,29 +74,30 @@ std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const Sanitiz
       bool same = true;
       for (int k = 0; k < 3; ++k) same = same && pa[k] == pb[k];
       if (!same) {
-        double best = INFINITY, second = INFINITY;
-        int best_r = 0;
+        std::array<std::pair<double, int>, Rotation::kCount> res;
         for (int r = 0; r < Rotation::kCount; ++r) {
           const Rotation rot = Rotation::from_index(r);
-          double res = 0;
+          double sq = 0;
           for (int j = 0; j < 3; ++j) {
             const Vec3d d = rot.apply(pa[(j + 1) % 3] - pa[j]) - (pb[(j + 1) % 3] - pb[j]);
-            res += dot(d, d);
+            sq += dot(d, d);
           }
-          res = std::sqrt(res);
-          if (res < best) {
-            second = best;
-            best = res;
-            best_r = r;
-          } else if (res < second) {
-            second = res;
-          }
+          res[r] = {std::sqrt(sq), r};
         }
-        if (!(best <= o.snap_tolerance * scale) || !(second >= o.snap_margin * best) ||
-            !(second > 0)) {
-          issues.push_back({SnapIssue::Kind::Rotation, f, best, second, scale});
+        std::sort(res.begin(), res.end());
+        const double best = res[0].first, second = res[1].first;
+        const SnapIssue issue{SnapIssue::Kind::Rotation, f, best, second, scale};
+        if (!(best <= o.snap_tolerance * scale)) {
+          issues.push_back(issue);
+        } else if (!(second >= o.snap_margin * best) || !(second > 0)) {
+          // Two rotations fit a needle face nearly equally: decided by the holonomies.
+          pending_rotation.push_back(issue);
+          std::vector<int> candidates;
+          for (const auto& [r_res, r] : res)
+            if (r_res <= o.snap_tolerance * scale) candidates.push_back(r);
+          rotation_candidates.push_back(std::move(candidates));
         }
-        w.rotation[f] = static_cast<std::int8_t>(best_r);
+        w.rotation[f] = static_cast<std::int8_t>(res[0].second);
       }
     }
     if (aligned) {
@@ -104,15 +107,36 @@ std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const Sanitiz
         const double hi = std::max({pa[0][c], pa[1][c], pa[2][c]});
         var[c] = {hi - lo, c};
       }
+      std::array<double, 3> by_axis;
+      for (const auto& [v, c] : var) by_axis[c] = v;
       std::sort(var.begin(), var.end());
       const double scale = max_edge_length(pa);
-      if (!(var[0].first <= o.snap_tolerance * scale) ||
-          !(var[1].first >= o.snap_margin * var[0].first) || !(var[1].first > 0)) {
-        issues.push_back({SnapIssue::Kind::Alignment, f, var[0].first, var[1].first, scale});
+      const SnapIssue issue{SnapIssue::Kind::Alignment, f, var[0].first, var[1].first, scale};
+      if (!(var[0].first <= o.snap_tolerance * scale)) {
+        issues.push_back(issue);
+      } else if (!(var[1].first >= o.snap_margin * var[0].first) || !(var[1].first > 0)) {
+        // Nearly constant in two coordinates (a needle face): decided by its neighbours.
+        if (m.is_boundary_face(f)) {
+          pending.push_back(issue);
+          pending_var.push_back(by_axis);
+        } else {
+          issues.push_back(issue);
+        }
       }
       w.axis[f] = static_cast<std::int8_t>(var[0].second);
     }
   }
+  auto rotations_ok = [&] {
+    return std::none_of(issues.begin(), issues.end(),
+                        [](const SnapIssue& s) { return s.kind == SnapIssue::Kind::Rotation; });
+  };
+  if (rotations_ok() && !pending_rotation.empty())
+    pending_rotation = resolve_rotations(pm, w, pending_rotation, rotation_candidates);
+  issues.insert(issues.end(), pending_rotation.begin(), pending_rotation.end());
+  if (rotations_ok() && !pending.empty()) {
+    pending = resolve_alignments(pm, w, pending, pending_var, o);
+  }
+  issues.insert(issues.end(), pending.begin(), pending.end());
   return issues;
 }
 

@@ -121,6 +121,30 @@ TEST(Sanitize, PerturbedSamplesWithFeatures) {
   EXPECT_GT(r->report.feature_sheets, 0);
 }
 
+TEST(Sanitize, NeedleFacesAreDecidedByTheirNeighbours) {
+  HEXQUANT_REQUIRE_DATA();
+  // Both files have needle faces (e.g. longest edge 13.4, width 2e-6 in femur_polycube): two
+  // coordinates, or two rotations, fit such a face nearly equally, so the per-face criterion
+  // alone would call it ambiguous; its neighbours decide.
+  const struct {
+    const char* file;
+    double noise;
+  } cases[] = {
+      {"mc3d-samples/metamesh-guided-hexalab/"
+       "2016_-_Polycube_simplification_for_coarse_layouts_of_surfaces_and_volumes_femur_polycube_"
+       "out_MC.hexex",
+       1e-9},
+      {"mc3d-samples/hex-me/n13u_acute_line_MC.hexex", 1e-7},
+  };
+  for (const auto& c : cases) {
+    const ParamMesh exact = load(c.file);
+    const ParamMesh noisy = test::perturb(exact, c.noise, 99);
+    auto r = sanitize(noisy);
+    ASSERT_TRUE(r.ok()) << c.file << ": " << r.error().message;
+    expect_sanitized(exact, noisy, *r, c.file);
+  }
+}
+
 TEST(Sanitize, SingularPrismsWithNoise) {
   for (int wedges : {3, 5}) {
     const ParamMesh exact = test::wedge_prism(wedges, 3, 3);
