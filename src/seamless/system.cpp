@@ -248,7 +248,7 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
 
   // --- Aligned sheets: aligned faces sharing (sector, axis) at a vertex share a plane.
   std::vector<int> plane_of_face(nf, -1);
-  std::vector<std::pair<int, int>> plane_keys;  // (sector, axis) -> plane via plane_key_plane
+  std::vector<std::pair<int, int>> plane_keys;  // distinct (sector, axis); plane via its face
   std::vector<int> plane_key_face;
   {
     UnionFind planes(nf);
