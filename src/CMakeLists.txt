@@ -11,6 +11,8 @@ hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp gen
 hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp mc/build_patches.cpp
   mc/build_incidence.cpp mc/build_critical.cpp mc/queries.cpp mc/validate.cpp mc/validate_graph.cpp
   mc/vtk.cpp DEPS hexquant::param)
+hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamless/edges.cpp
+  seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp DEPS hexquant::param)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/igm_check.cpp extract/quality.cpp
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
   DEPS hexquant::param)
@@ -20,6 +22,7 @@ set(HEXQUANT_CLI_SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_generate.cpp cli/cmd_refine.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mc.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_extract.cpp cli/extract_report.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_sanitize.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
-  DEPS hexquant::param hexquant::generate hexquant::mc hexquant::extract
+  DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::mc hexquant::extract
   CLI11::CLI11 nlohmann_json::nlohmann_json)

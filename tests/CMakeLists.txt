@@ -33,3 +33,6 @@ hexquant_add_test(mc SOURCES mc/test_mc_synthetic.cpp mc/test_mc_validator.cpp m
 hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.cpp
   extract/test_writers.cpp extract/test_extract_data.cpp extract/igm_builders.cpp
   extract/mesh_readers.cpp DEPS hexquant::extract hexquant::param)
+hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
+  seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp
+  DEPS hexquant::seamless)

@@ -18,6 +18,7 @@ int run(int argc, char** argv) {
   register_refine(app, commands);
   register_mc(app, commands);
   register_extract(app, commands);
+  register_sanitize(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
