@@ -44,5 +44,6 @@ struct Command {
 using Commands = std::vector<Command>;
 
 void register_info(CLI::App& app, Commands& commands);
+void register_trace(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli

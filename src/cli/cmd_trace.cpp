@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: MIT
+// hexquant trace FILE: computes the motorcycle complex's walls from a truly seamless map.
+#include <sys/resource.h>
+
+#include <cstdio>
+
+#include "cli/common.h"
+#include "param/param.h"
+#include "trace/trace.h"
+
+namespace hexquant::cli {
+namespace {
+
+struct TraceCliOptions {
+  CommonOptions common;
+  std::string input, write_walls;
+  bool no_reduce = false, keep_singular_walls = false, split_self_adjacent = false;
+};
+
+double peak_memory_mb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+Json counts_json(const ComplexCounts& c) {
+  Json j = Json::object();
+  j["blocks"] = c.blocks;
+  j["patches"] = c.patches;
+  j["arcs"] = c.arcs;
+  j["nodes"] = c.nodes;
+  j["toroidal_blocks"] = c.toroidal_blocks;
+  j["self_adjacent_blocks"] = c.self_adjacent_blocks;
+  return j;
+}
+
+int run_trace(const TraceCliOptions& o) {
+  Stopwatch total;
+  const Logger log = o.common.logger();
+  auto pm = load_param_mesh(o.input);
+  if (!pm) return report_error(pm.error(), o.common);
+  const double read_s = total.seconds();
+  TraceOptions to;
+  to.reduce = !o.no_reduce;
+  to.keep_singular_walls = o.keep_singular_walls;
+  to.split_self_adjacent = o.split_self_adjacent;
+  to.logger = log;
+  log.info("tracing " + o.input + " (" + std::to_string(pm->mesh.n_tets()) + " tets)");
+  auto res = trace_motorcycle_complex(*pm, to);
+  if (!res) return report_error(res.error(), o.common);
+  Stopwatch check_sw;
+  if (auto ok = validate_trace(*pm, *res, !o.split_self_adjacent); !ok) return report_error(ok.error(), o.common);
+  const double check_s = check_sw.seconds();
+  double write_s = 0;
+  if (!o.write_walls.empty()) {
+    Stopwatch wsw;
+    HexexFile f = to_hexex(res->mesh);
+    HexexWriteOptions wo;
+    wo.exact = true;
+    if (auto w = write_hexex(o.write_walls, f, wo); !w) return report_error(w.error(), o.common);
+    write_s = wsw.seconds();
+  }
+  const TraceStats& st = res->stats;
+  Json j = Json::object();
+  j["file"] = o.input;
+  j["tets_in"] = st.tets_in;
+  j["tets"] = st.tets;
+  j["walls"] = st.walls;
+  j["interior_walls"] = st.interior_walls;
+  j["blocks_before_reduction"] = st.before_reduction.blocks;
+  j["blocks"] = st.after_reduction.blocks;
+  Json splits = Json::object();
+  splits["toroidal_found"] = st.toroidal_found;
+  splits["self_adjacent_found"] = st.self_adjacent_found;
+  splits["torus_splits"] = st.torus_splits;
+  splits["self_adjacent_splits"] = st.self_adjacent_splits;
+  j["splits"] = splits;
+  j["before_reduction"] = counts_json(st.before_reduction);
+  j["after_reduction"] = counts_json(st.after_reduction);
+  j["removed_patches"] = st.removed_patches;
+  j["fronts"] = st.motorcycles;
+  j["edge_splits"] = st.edge_splits;
+  j["face_splits"] = st.face_splits;
+  Json stage = Json::object();
+  stage["read"] = read_s;
+  stage["spawn"] = st.seconds_spawn;
+  stage["trace"] = st.seconds_trace;
+  stage["blocks"] = st.seconds_blocks;
+  stage["split"] = st.seconds_split;
+  stage["reduce"] = st.seconds_reduce;
+  stage["output"] = st.seconds_output;
+  stage["check"] = check_s;
+  stage["write"] = write_s;
+  j["stage_seconds"] = stage;
+  j["seconds"] = total.seconds();
+  j["peak_memory_mb"] = peak_memory_mb();
+  if (o.common.json) {
+    print_json(j);
+    return kOk;
+  }
+  auto row = [](const char* k, const std::string& v) { std::printf("  %-28s %s\n", k, v.c_str()); };
+  std::printf("%s\n", o.input.c_str());
+  row("input tets", std::to_string(st.tets_in));
+  row("refined tets", std::to_string(st.tets));
+  row("walls (faces, incl. boundary)", std::to_string(st.walls));
+  const auto& b = st.before_reduction;
+  const auto& a = st.after_reduction;
+  row("before reduction", std::to_string(b.blocks) + " blocks, " + std::to_string(b.patches) +
+                              " patches, " + std::to_string(b.arcs) + " arcs, " +
+                              std::to_string(b.nodes) + " nodes");
+  row("after reduction", std::to_string(a.blocks) + " blocks, " + std::to_string(a.patches) +
+                             " patches, " + std::to_string(a.arcs) + " arcs, " +
+                             std::to_string(a.nodes) + " nodes");
+  row("toroidal blocks found/split", std::to_string(st.toroidal_found) + " / " + std::to_string(st.torus_splits));
+  row("self-adjacent found/split", std::to_string(st.self_adjacent_found) + " / " +
+                                       std::to_string(st.self_adjacent_splits));
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "read %.3f, spawn %.3f, trace %.3f, blocks %.3f, split %.3f, reduce %.3f, check %.3f",
+                read_s, st.seconds_spawn, st.seconds_trace, st.seconds_blocks, st.seconds_split,
+                st.seconds_reduce, check_s);
+  row("stage seconds", buf);
+  row("seconds", std::to_string(j["seconds"].get<double>()));
+  row("peak memory (MB)", std::to_string(j["peak_memory_mb"].get<double>()));
+  return kOk;
+}
+
+}  // namespace
+
+void register_trace(CLI::App& app, Commands& commands) {
+  auto o = std::make_shared<TraceCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "trace", "Compute the motorcycle complex's walls from a truly seamless map (ignores walls "
+               "stored in the file): spawn fronts at singular and concave edges (and features), "
+               "trace them exactly, split toroidal blocks, reduce; every result is checked");
+  cmd->add_option("FILE", o->input, "Input .hexex file (exactly seamless)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--write-walls", o->write_walls,
+                  "Write the refined mesh with its walls in the MC3D-samples format (exact "
+                  "rationals, atomically)");
+  cmd->add_flag("--no-reduce", o->no_reduce, "Keep every traced wall (no reduction)");
+  cmd->add_flag("--keep-singular-walls", o->keep_singular_walls,
+                "During reduction keep walls that touch singular arcs or nodes");
+  cmd->add_flag("--split-self-adjacent", o->split_self_adjacent,
+                "Split blocks that touch themselves by extra walls, and keep the reduction from "
+                "creating such blocks");
+  add_common(cmd, o->common);
+  commands.push_back({cmd, [o] { return run_trace(*o); }});
+}
+
+}  // namespace hexquant::cli

@@ -1,0 +1,344 @@
+// SPDX-License-Identifier: MIT
+// The trace pipeline: validate input, spawn, trace, discover blocks, split toroidal and
+// self-adjacent blocks, count, reduce, and rebuild the refined ParamMesh.
+#include "trace/trace.h"
+
+#include <algorithm>
+#include <string>
+
+#include "core/predicates.h"
+#include "trace/blocks.h"
+#include "trace/tracer.h"
+
+namespace hexquant {
+namespace {
+
+using trace::Blocks;
+using trace::Complex;
+using trace::RefineMesh;
+using trace::Snapshot;
+using trace::Tracer;
+
+Result<bool> check_input(const ParamMesh& pm, const ParamAnalysis& pa) {
+  auto bad = [&](const std::string& what, std::vector<int> ids) -> Result<bool> {
+    return make_error(ErrorCode::InvalidInput, pm.source + ": " + what, std::move(ids));
+  };
+  if (!pa.non_seamless_faces.empty())
+    return bad(std::to_string(pa.non_seamless_faces.size()) + " faces are not exactly seamless (first: face " +
+                   std::to_string(pa.non_seamless_faces[0]) + "); sanitize the map first",
+               pa.non_seamless_faces);
+  if (pa.inverted_tets + pa.degenerate_tets > 0) {
+    std::vector<int> ids;
+    for (int t = 0; t < pm.mesh.n_tets(); ++t)
+      if (pa.param_sign[t] <= 0) ids.push_back(t);
+    return bad(std::to_string(pa.inverted_tets) + " inverted and " +
+                   std::to_string(pa.degenerate_tets) + " degenerate tets in parameter space (first: tet " +
+                   std::to_string(ids[0]) + ")",
+               ids);
+  }
+  if (!pa.unaligned_boundary_faces.empty())
+    return bad("boundary face " + std::to_string(pa.unaligned_boundary_faces[0]) +
+                   " is not on an iso-plane of its chart",
+               pa.unaligned_boundary_faces);
+  if (!pa.unaligned_singular_edges.empty())
+    return bad("singular edge " + std::to_string(pa.unaligned_singular_edges[0]) + " is not axis-aligned",
+               pa.unaligned_singular_edges);
+  if (!pa.undecided_edges.empty())
+    return bad("the dihedral angle around edge " + std::to_string(pa.undecided_edges[0]) +
+                   " is not a multiple of a quarter turn",
+               pa.undecided_edges);
+  return true;
+}
+
+// Spawns one seed with iso axis `axis` (block frame) from an edge of a wall face of block b and
+// traces it; tries seeds until one creates walls. For toroidal blocks without a usable edge, a
+// wall-face edge is split at the iso-value of the face's third vertex (mc.md §3, torus
+// splitting). Returns true if new walls were created.
+Result<bool> split_block(RefineMesh& rm, Tracer& tracer, const Snapshot& snap, const Blocks& bl, int b,
+                         const std::vector<int>& axes, bool self_adjacent) {
+  const ParamMesh& pm = snap.pm;
+  const TetMesh& m = pm.mesh;
+  const trace::BlockInfo& info = bl.blocks[b];
+  auto tet_axis = [&](int t, int axis) {
+    int sg = 1;
+    return bl.to_block[t].rotation.inverse().image_of_axis(axis, sg);
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int axis : axes) {
+      for (int t : info.tets) {
+        const int k = tet_axis(t, axis);
+        const int rt = snap.refine_tet[t];
+        for (int i = 0; i < 4; ++i) {
+          if (!pm.wall_face[m.tet_face(t, i)]) continue;
+          const int d = trace::normal_dir(pm, t, i);
+          if (self_adjacent && d >= 0 && (d >> 1) == k) continue;
+          for (int x = 0; x < 4; ++x) {
+            for (int y = x + 1; y < 4; ++y) {
+              if (x == i || y == i) continue;
+              if (!rm.alive(rt)) continue;
+              if (pass == 0) {
+                tracer.clear_new_walls();
+                if (!tracer.try_spawn(rt, rm.tet(rt)[x], rm.tet(rt)[y], k)) continue;
+                auto r = tracer.trace_all();
+                if (!r) return r;
+                if (!tracer.new_walls().empty()) return true;
+                continue;
+              }
+              // pass 1: split the face edge (x, y) where it meets the iso-value of the third
+              // corner z of the face; the new edge (z, N) is axis-aligned.
+              const int z = 6 - i - x - y;
+              const Vec3Q& px = rm.param(rt, x);
+              const Vec3Q& py = rm.param(rt, y);
+              const Vec3Q& pz = rm.param(rt, z);
+              const Rational dx = pz[k] - px[k], dy = py[k] - px[k];
+              if (sgn(dy) == 0) continue;
+              const Rational s = dx / dy;
+              if (sgn(s) <= 0 || s >= 1) continue;
+              const int vz = rm.tet(rt)[z];
+              const int n = rm.split_edge(rt, rm.tet(rt)[x], rm.tet(rt)[y], s);
+              std::vector<int> kids;
+              rm.leaves(rt, kids);
+              for (int kid : kids) {
+                if (!rm.contains(kid, n) || !rm.contains(kid, vz)) continue;
+                tracer.clear_new_walls();
+                if (!tracer.try_spawn(kid, vz, n, k)) continue;
+                auto r = tracer.trace_all();
+                if (!r) return r;
+                if (!tracer.new_walls().empty()) return true;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  return false;
+}
+
+std::vector<int> all_axes_after(std::vector<int> axes) {
+  for (int a = 0; a < 3; ++a)
+    if (std::find(axes.begin(), axes.end(), a) == axes.end()) axes.push_back(a);
+  return axes;
+}
+
+}  // namespace
+
+Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const TraceOptions& options) {
+  const Logger& log = options.logger;
+  TraceResult result;
+  TraceStats& st = result.stats;
+  st.tets_in = input.mesh.n_tets();
+  Stopwatch sw;
+  const ParamAnalysis pa = analyze(input);
+  if (auto ok = check_input(input, pa); !ok) return ok.error();
+  RefineMesh rm(input, pa);
+  Tracer tracer(rm);
+  if (auto r = tracer.spawn_sources(input, pa); !r) return r.error();
+  st.seconds_spawn = sw.seconds();
+  sw.reset();
+  if (auto r = tracer.trace_all(); !r) return r.error();
+  st.seconds_trace = sw.seconds();
+  log.verbose("trace: " + std::to_string(tracer.traced()) + " fronts, " +
+              std::to_string(tracer.edge_splits()) + " edge splits, " +
+              std::to_string(rm.n_alive_tets()) + " tets");
+
+  // Block discovery and the splitting loop (mc.md §5.4).
+  sw.reset();
+  Snapshot snap;
+  Blocks bl;
+  bool first_round = true;
+  for (int round = 0;; ++round) {
+    auto s = trace::make_snapshot(rm, input);
+    if (!s) return s.error();
+    snap = std::move(s).value();
+    bl = trace::discover_blocks(snap.pm, snap.pm.wall_face, snap.transitions);
+    if (first_round) {
+      st.toroidal_found = bl.toroidal();
+      st.self_adjacent_found = bl.self_adjacent();
+      first_round = false;
+    }
+    if (round >= options.max_split_rounds) {
+      return make_error(ErrorCode::StageFailed, "trace: block splitting did not finish after " +
+                                                    std::to_string(round) + " rounds");
+    }
+    int target = -1;
+    bool torus = false;
+    for (int b = 0; b < static_cast<int>(bl.blocks.size()) && target < 0; ++b) {
+      if (options.split_tori && bl.blocks[b].toroidal) {
+        target = b;
+        torus = true;
+      }
+    }
+    for (int b = 0; b < static_cast<int>(bl.blocks.size()) && target < 0; ++b) {
+      if (options.split_self_adjacent && !bl.blocks[b].toroidal && bl.blocks[b].self_adjacent) target = b;
+    }
+    if (target < 0) break;
+    const trace::BlockInfo& info = bl.blocks[target];
+    std::vector<int> axes;
+    if (torus && info.torus_axis >= 0) axes.push_back(info.torus_axis);
+    if (!torus) axes = info.self_axes;
+    axes = all_axes_after(axes);
+    Stopwatch split_sw;
+    auto r = split_block(rm, tracer, snap, bl, target, axes, !torus);
+    st.seconds_split += split_sw.seconds();
+    if (!r) return r.error();
+    if (!r.value()) {
+      return make_error(ErrorCode::StageFailed,
+                        std::string("trace: SPLITTING_FAILED: no wall could be seeded to split ") +
+                            (torus ? "toroidal" : "self-adjacent") + " block " + std::to_string(target),
+                        {target});
+    }
+    (torus ? st.torus_splits : st.self_adjacent_splits)++;
+    log.verbose(std::string("trace: split ") + (torus ? "toroidal" : "self-adjacent") + " block " +
+                std::to_string(target));
+  }
+  st.seconds_blocks = sw.seconds() - st.seconds_split;
+  for (const auto& info : bl.blocks) {
+    if (info.toroidal) {
+      return make_error(ErrorCode::StageFailed,
+                        "trace: a toroidal block remains (enable torus splitting)");
+    }
+    if (!info.cuboid) {
+      return make_error(ErrorCode::StageFailed,
+                        "trace: INVALID_WALLS: a block is not a cuboid: " + info.problem,
+                        {info.tets.empty() ? -1 : info.tets[0]});
+    }
+  }
+
+  // Counts before reduction, then the reduction.
+  sw.reset();
+  Complex cx(snap.pm, snap.transitions, snap.pm.wall_face, snap.special, bl.block_of);
+  {
+    auto& c = st.before_reduction;
+    if (auto r = cx.count(c.patches, c.arcs, c.nodes); !r) return r.error();
+    c.blocks = cx.n_blocks();
+    c.toroidal_blocks = bl.toroidal();
+    c.self_adjacent_blocks = bl.self_adjacent();
+  }
+  if (options.reduce) {
+    trace::ReduceOptions ro;
+    ro.keep_singular_walls = options.keep_singular_walls;
+    ro.avoid_self_adjacency = options.split_self_adjacent;
+    st.removed_patches = cx.reduce(ro);
+  }
+  {
+    auto& c = st.after_reduction;
+    if (auto r = cx.count(c.patches, c.arcs, c.nodes); !r) return r.error();
+    c.blocks = cx.n_blocks();
+  }
+  st.seconds_reduce = sw.seconds();
+
+  sw.reset();
+  result.mesh = std::move(snap.pm);
+  result.mesh.wall_face = cx.wall();
+  for (int f = 0; f < result.mesh.mesh.n_faces(); ++f)
+    if (!result.mesh.wall_face[f]) result.mesh.wall_distance[f] = 0;
+  result.block = cx.block_ids();
+  result.input_tet.resize(snap.refine_tet.size());
+  for (std::size_t t = 0; t < snap.refine_tet.size(); ++t) result.input_tet[t] = rm.origin(snap.refine_tet[t]);
+  if (options.reduce) {
+    // Self-adjacency after reduction, from a fresh discovery on the final walls.
+    const Blocks fin = trace::discover_blocks(result.mesh, result.mesh.wall_face, snap.transitions);
+    st.after_reduction.self_adjacent_blocks = fin.self_adjacent();
+    st.after_reduction.toroidal_blocks = fin.toroidal();
+  } else {
+    st.after_reduction.self_adjacent_blocks = st.before_reduction.self_adjacent_blocks;
+  }
+  st.tets = result.mesh.mesh.n_tets();
+  st.walls = result.mesh.n_walls();
+  st.interior_walls = st.walls - result.mesh.mesh.n_boundary_faces();
+  st.motorcycles = tracer.traced();
+  st.edge_splits = tracer.edge_splits();
+  st.face_splits = tracer.face_splits();
+  st.seconds_output = sw.seconds();
+  return result;
+}
+
+Result<ComplexCounts> count_complex(const ParamMesh& pm) {
+  if (!pm.has_walls) return make_error(ErrorCode::InvalidInput, pm.source + ": the file has no walls");
+  const ParamAnalysis pa = analyze(pm);
+  if (!pa.seamless()) return make_error(ErrorCode::InvalidInput, pm.source + ": not exactly seamless");
+  const trace::FaceTransitions ft = trace::FaceTransitions::from_analysis(pm, pa);
+  std::vector<char> wall = pm.wall_face;
+  for (int f = 0; f < pm.mesh.n_faces(); ++f)
+    if (pm.mesh.is_boundary_face(f)) wall[f] = 1;
+  const Blocks bl = trace::discover_blocks(pm, wall, ft);
+  std::vector<std::int8_t> special(pm.mesh.n_edges(), 0);
+  for (int e = 0; e < pm.mesh.n_edges(); ++e)
+    if (pa.edges[e].singular) special[e] = pa.edges[e].quarter_turns;
+  ComplexCounts c;
+  c.blocks = static_cast<int>(bl.blocks.size());
+  c.toroidal_blocks = bl.toroidal();
+  c.self_adjacent_blocks = bl.self_adjacent();
+  Complex cx(pm, ft, wall, special, bl.block_of);
+  if (auto r = cx.count(c.patches, c.arcs, c.nodes); !r) return r.error();
+  return c;
+}
+
+Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result, bool allow_self_adjacent) {
+  const ParamMesh& pm = result.mesh;
+  const TetMesh& m = pm.mesh;
+  auto fail = [](const std::string& what, std::vector<int> ids = {}) -> Result<bool> {
+    return make_error(ErrorCode::CheckFailed, "trace check: " + what, std::move(ids));
+  };
+  if (static_cast<int>(result.input_tet.size()) != m.n_tets()) return fail("input tet map has the wrong size");
+  const ParamAnalysis pa = analyze(pm);
+  if (!pa.seamless()) return fail("refined map is not seamless", pa.non_seamless_faces);
+  if (pa.inverted_tets + pa.degenerate_tets > 0) return fail("refined map has non-positive tets");
+  // Exact volume conservation and containment per input tet.
+  std::vector<Rational> vol(input.mesh.n_tets(), Rational(0));
+  for (int t = 0; t < m.n_tets(); ++t) {
+    const int o = result.input_tet[t];
+    if (o < 0 || o >= input.mesh.n_tets()) return fail("tet " + std::to_string(t) + " maps to no input tet", {t});
+    vol[o] += det3(pm.param(t, 0), pm.param(t, 1), pm.param(t, 2), pm.param(t, 3));
+    for (int i = 0; i < 4; ++i) {
+      const Vec3Q& p = pm.param(t, i);
+      for (int f = 0; f < 4; ++f) {
+        Vec3Q q[4];
+        for (int j = 0; j < 4; ++j) q[j] = j == f ? p : input.param(o, j);
+        if (orient3d(q[0], q[1], q[2], q[3]) == Sign::Negative)
+          return fail("tet " + std::to_string(t) + " is not inside its input tet " + std::to_string(o), {t});
+      }
+    }
+  }
+  for (int o = 0; o < input.mesh.n_tets(); ++o) {
+    if (vol[o] != det3(input.param(o, 0), input.param(o, 1), input.param(o, 2), input.param(o, 3)))
+      return fail("volume of input tet " + std::to_string(o) + " is not conserved", {o});
+  }
+  // Walls: on iso-planes, boundary faces included, no edge with exactly one wall face.
+  for (int f = 0; f < m.n_faces(); ++f) {
+    if (m.is_boundary_face(f) && !pm.wall_face[f]) return fail("boundary face " + std::to_string(f) + " is not a wall", {f});
+    if (!pm.wall_face[f]) continue;
+    for (int s = 0; s < 2; ++s) {
+      const int t = m.halfface_tet(2 * f + s);
+      if (t < 0) continue;
+      if (trace::normal_dir(pm, t, m.halfface_local(2 * f + s)) < 0)
+        return fail("wall face " + std::to_string(f) + " is not on an iso-plane", {f});
+    }
+  }
+  for (int e = 0; e < m.n_edges(); ++e) {
+    int n = 0;
+    for (int f : m.edge_faces(e)) n += pm.wall_face[f];
+    if (n == 1) return fail("edge " + std::to_string(e) + " has exactly one wall face", {e});
+  }
+  // Blocks: transition-free cuboids, matching the reported partition.
+  const trace::FaceTransitions ft = trace::FaceTransitions::from_analysis(pm, pa);
+  const Blocks bl = trace::discover_blocks(pm, pm.wall_face, ft);
+  for (int b = 0; b < static_cast<int>(bl.blocks.size()); ++b) {
+    const auto& info = bl.blocks[b];
+    if (info.toroidal) return fail("block " + std::to_string(b) + " is toroidal", {info.tets[0]});
+    if (!info.cuboid) return fail("block " + std::to_string(b) + " is not a cuboid: " + info.problem, {info.tets[0]});
+    if (!allow_self_adjacent && info.self_adjacent)
+      return fail("block " + std::to_string(b) + " is self-adjacent", {info.tets[0]});
+  }
+  if (static_cast<int>(result.block.size()) != m.n_tets()) return fail("block map has the wrong size");
+  std::vector<int> to_ours(bl.blocks.size(), -1);
+  for (int t = 0; t < m.n_tets(); ++t) {
+    int& x = to_ours[bl.block_of[t]];
+    if (x < 0) x = result.block[t];
+    if (x != result.block[t]) return fail("reported blocks differ from the flood fill", {t});
+  }
+  return true;
+}
+
+}  // namespace hexquant

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+// Stage: motorcycle tracing (Brückler et al. 2022, "The 3D Motorcycle Complex"; mc.md §3-§6).
+// Computes the walls of the motorcycle complex from a truly seamless map: walls start at interior
+// singular edges, concave boundary edges and features, grow as iso-surfaces x_k = c in a brush
+// fire ordered by exact parametric distance, and stop at walls, singular edges and the boundary.
+// The tet mesh is refined exactly (edge/face/tet splits with rational parameters) so that every
+// wall is a union of tet faces. Toroidal blocks (and optionally self-adjacent blocks) are split by
+// extra walls, and walls whose removal keeps every block a cuboid are removed (reduction).
+//
+// Requires: a ParamMesh that is exactly seamless, positively oriented in parameter space, with
+//           axis-aligned boundary and singular edges (as `hexquant info --check` accepts).
+// Produces: a refined ParamMesh with has_walls = true and wall_face / wall_distance set (boundary
+//           faces and feature faces count as walls, as in the MC3D-samples files), the input tet
+//           of every refined tet, and the block of every refined tet. This is exactly the input the
+//           motorcycle-complex builder (src/mc) consumes.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "param/param.h"
+
+namespace hexquant {
+
+struct TraceOptions {
+  /// Remove walls whose removal keeps every block a cuboid (mc.md §6). Default on.
+  bool reduce = true;
+  /// During reduction keep every wall patch that touches a singular arc or node (interior
+  /// singular edges and boundary creases). Default off.
+  bool keep_singular_walls = false;
+  /// Split toroidal blocks (holonomy inside a block) by extra walls. Always needed for a valid
+  /// complex; default on.
+  bool split_tori = true;
+  /// Split blocks that touch themselves across a patch, arc or node by extra walls, and never let
+  /// the reduction create such blocks. Default off.
+  bool split_self_adjacent = false;
+  /// Upper bound on splitting rounds (each adds one wall seed), a safety net against loops.
+  int max_split_rounds = 10000;
+  Logger logger;
+};
+
+/// Patch / arc / node / block counts of a wall configuration (mc.md §5.5).
+struct ComplexCounts {
+  int blocks = 0, patches = 0, arcs = 0, nodes = 0;
+  int toroidal_blocks = 0, self_adjacent_blocks = 0;
+};
+
+struct TraceStats {
+  int tets_in = 0, tets = 0;
+  int walls = 0;            // wall faces in the result, boundary and feature faces included
+  int interior_walls = 0;   // wall faces that are not boundary faces
+  int motorcycles = 0;      // fronts traced (popped and not stale)
+  int edge_splits = 0, face_splits = 0, tet_splits = 0;
+  ComplexCounts before_reduction, after_reduction;
+  int toroidal_found = 0, self_adjacent_found = 0;  // blocks found (over all splitting rounds)
+  int torus_splits = 0, self_adjacent_splits = 0;   // seeds spawned to split them
+  int removed_patches = 0;
+  double seconds_spawn = 0, seconds_trace = 0, seconds_blocks = 0, seconds_split = 0,
+         seconds_reduce = 0, seconds_output = 0;
+};
+
+struct TraceResult {
+  ParamMesh mesh;              // refined mesh with walls
+  std::vector<int> input_tet;  // per refined tet: the input tet it lies in
+  std::vector<int> block;      // per refined tet: block id (0..blocks-1) after reduction
+  TraceStats stats;
+};
+
+/// Traces the motorcycle complex. Fails with InvalidInput if the map is not valid (see Requires)
+/// and with StageFailed if tracing runs into a degenerate configuration (a tet flat in a wall
+/// plane, a front that cannot continue) or a block is not a cuboid.
+Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const TraceOptions& options = {});
+
+/// Independent check of a trace result against its input: exact volume conservation per input
+/// tet, every refined tet inside its input tet, seamlessness and positive orientation, every wall
+/// face on an iso-plane of its tets' charts, no edge with exactly one wall face, every block
+/// transition-free and a cuboid (box volume == sum of exact tet volumes, every wall face on the
+/// box), and (unless allow_self_adjacent) no block meeting itself across a wall face.
+/// Returns CheckFailed naming the first violation.
+Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result,
+                            bool allow_self_adjacent = true);
+
+/// Counts blocks, patches, arcs and nodes of the walls stored in `pm` (which must have walls),
+/// and how many blocks are toroidal or self-adjacent. Used to compare with stored complexes.
+Result<ComplexCounts> count_complex(const ParamMesh& pm);
+
+}  // namespace hexquant
