@@ -18,6 +18,7 @@ using trace::Complex;
 using trace::RefineMesh;
 using trace::Snapshot;
 using trace::Tracer;
+using trace::rotate_dir;
 
 Result<bool> check_input(const ParamMesh& pm, const ParamAnalysis& pa) {
   auto bad = [&](const std::string& what, std::vector<int> ids) -> Result<bool> {
@@ -63,49 +64,78 @@ Result<bool> split_block(RefineMesh& rm, Tracer& tracer, const Snapshot& snap, c
     int sg = 1;
     return bl.to_block[t].rotation.inverse().image_of_axis(axis, sg);
   };
-  for (int pass = 0; pass < 2; ++pass) {
-    for (int axis : axes) {
-      for (int t : info.tets) {
-        const int k = tet_axis(t, axis);
+  // Candidate source edges: edges of the block's wall faces, in a deterministic order.
+  std::vector<int> edges;
+  std::vector<char> seen(m.n_edges(), 0);
+  for (int t : info.tets) {
+    for (int i = 0; i < 4; ++i) {
+      if (!pm.wall_face[m.tet_face(t, i)]) continue;
+      for (int j = 0; j < 6; ++j) {
+        if (kTetEdge[j][0] == i || kTetEdge[j][1] == i) continue;
+        const int e = m.tet_edge(t, j);
+        if (!seen[e]) edges.push_back(e);
+        seen[e] = 1;
+      }
+    }
+  }
+  auto on_parallel_wall = [&](int e, int axis) {
+    for (int f : m.edge_faces(e)) {
+      if (!pm.wall_face[f]) continue;
+      for (int s = 0; s < 2; ++s) {
+        const int t = m.halfface_tet(2 * f + s);
+        if (t < 0 || bl.block_of[t] != b) continue;
+        const int d = trace::normal_dir(pm, t, m.halfface_local(2 * f + s));
+        if (d >= 0 && (rotate_dir(bl.to_block[t].rotation, d) >> 1) == axis) return true;
+      }
+    }
+    return false;
+  };
+  auto attempt = [&](int rt, int a, int c, int k) -> Result<bool> {
+    tracer.clear_new_walls();
+    if (!tracer.try_spawn(rt, a, c, k)) return false;
+    auto r = tracer.trace_all();
+    if (!r) return r;
+    return !tracer.new_walls().empty();
+  };
+  for (int axis : axes) {
+    for (int e : edges) {
+      if (self_adjacent && on_parallel_wall(e, axis)) continue;
+      const int a = snap.refine_vertex[m.edge_vertices(e)[0]];
+      const int c = snap.refine_vertex[m.edge_vertices(e)[1]];
+      for (int t : m.edge_tets(e)) {
+        if (bl.block_of[t] != b) continue;
         const int rt = snap.refine_tet[t];
-        for (int i = 0; i < 4; ++i) {
-          if (!pm.wall_face[m.tet_face(t, i)]) continue;
-          const int d = trace::normal_dir(pm, t, i);
-          if (self_adjacent && d >= 0 && (d >> 1) == k) continue;
-          for (int x = 0; x < 4; ++x) {
-            for (int y = x + 1; y < 4; ++y) {
-              if (x == i || y == i) continue;
-              if (!rm.alive(rt)) continue;
-              if (pass == 0) {
-                tracer.clear_new_walls();
-                if (!tracer.try_spawn(rt, rm.tet(rt)[x], rm.tet(rt)[y], k)) continue;
-                auto r = tracer.trace_all();
-                if (!r) return r;
-                if (!tracer.new_walls().empty()) return true;
-                continue;
-              }
-              // pass 1: split the face edge (x, y) where it meets the iso-value of the third
-              // corner z of the face; the new edge (z, N) is axis-aligned.
-              const int z = 6 - i - x - y;
-              const Vec3Q& px = rm.param(rt, x);
-              const Vec3Q& py = rm.param(rt, y);
-              const Vec3Q& pz = rm.param(rt, z);
-              const Rational dx = pz[k] - px[k], dy = py[k] - px[k];
-              if (sgn(dy) == 0) continue;
-              const Rational s = dx / dy;
-              if (sgn(s) <= 0 || s >= 1) continue;
-              const int vz = rm.tet(rt)[z];
-              const int n = rm.split_edge(rt, rm.tet(rt)[x], rm.tet(rt)[y], s);
-              std::vector<int> kids;
-              rm.leaves(rt, kids);
-              for (int kid : kids) {
-                if (!rm.contains(kid, n) || !rm.contains(kid, vz)) continue;
-                tracer.clear_new_walls();
-                if (!tracer.try_spawn(kid, vz, n, k)) continue;
-                auto r = tracer.trace_all();
-                if (!r) return r;
-                if (!tracer.new_walls().empty()) return true;
-              }
+        if (!rm.alive(rt)) continue;
+        auto r = attempt(rt, a, c, tet_axis(t, axis));
+        if (!r || r.value()) return r;
+      }
+    }
+  }
+  // No usable edge: split a wall-face edge (x, y) where it meets the iso-value of the face's
+  // third corner z; the new edge (z, N) is axis-aligned by construction.
+  for (int axis : axes) {
+    for (int t : info.tets) {
+      const int rt = snap.refine_tet[t];
+      const int k = tet_axis(t, axis);
+      for (int i = 0; i < 4; ++i) {
+        if (!pm.wall_face[m.tet_face(t, i)] || !rm.alive(rt)) continue;
+        for (int x = 0; x < 4; ++x) {
+          for (int y = x + 1; y < 4; ++y) {
+            if (x == i || y == i || !rm.alive(rt)) continue;
+            const int z = 6 - i - x - y;
+            const Rational dx = rm.param(rt, z)[k] - rm.param(rt, x)[k];
+            const Rational dy = rm.param(rt, y)[k] - rm.param(rt, x)[k];
+            if (sgn(dy) == 0) continue;
+            const Rational s = dx / dy;
+            if (sgn(s) <= 0 || s >= 1) continue;
+            const int vz = rm.tet(rt)[z];
+            const int n = rm.split_edge(rt, rm.tet(rt)[x], rm.tet(rt)[y], s);
+            std::vector<int> kids;
+            rm.leaves(rt, kids);
+            for (int kid : kids) {
+              if (!rm.contains(kid, n) || !rm.contains(kid, vz)) continue;
+              auto r = attempt(kid, vz, n, k);
+              if (!r || r.value()) return r;
             }
           }
         }
