@@ -264,6 +264,9 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
   for (int f = 0; f < result.mesh.mesh.n_faces(); ++f)
     if (!result.mesh.wall_face[f]) result.mesh.wall_distance[f] = 0;
   result.block = cx.block_ids();
+  result.input_vertex.resize(snap.refine_vertex.size());
+  for (std::size_t v = 0; v < snap.refine_vertex.size(); ++v)
+    result.input_vertex[v] = snap.refine_vertex[v] < input.mesh.n_vertices() ? snap.refine_vertex[v] : -1;
   result.input_tet.resize(snap.refine_tet.size());
   for (std::size_t t = 0; t < snap.refine_tet.size(); ++t) result.input_tet[t] = rm.origin(snap.refine_tet[t]);
   if (options.reduce) {

@@ -63,7 +63,8 @@ struct TraceStats {
 
 struct TraceResult {
   ParamMesh mesh;              // refined mesh with walls
-  std::vector<int> input_tet;  // per refined tet: the input tet it lies in
+  std::vector<int> input_tet;     // per refined tet: the input tet it lies in
+  std::vector<int> input_vertex;  // per refined vertex: the input vertex, or -1 if new
   std::vector<int> block;      // per refined tet: block id (0..blocks-1) after reduction
   TraceStats stats;
 };
