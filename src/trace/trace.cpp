@@ -191,36 +191,41 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
       return make_error(ErrorCode::StageFailed, "trace: block splitting did not finish after " +
                                                     std::to_string(round) + " rounds");
     }
-    int target = -1;
+    // One seed per toroidal block (then per self-adjacent block) per round: the new walls stay
+    // inside their block, so the blocks of one round do not disturb each other (a candidate tet
+    // that a neighbour's split replaced is skipped and retried in the next round).
+    std::vector<int> targets;
     bool torus = false;
-    for (int b = 0; b < static_cast<int>(bl.blocks.size()) && target < 0; ++b) {
-      if (options.split_tori && bl.blocks[b].toroidal) {
-        target = b;
-        torus = true;
-      }
+    for (int b = 0; b < static_cast<int>(bl.blocks.size()); ++b)
+      if (options.split_tori && bl.blocks[b].toroidal) targets.push_back(b);
+    torus = !targets.empty();
+    if (!torus && options.split_self_adjacent) {
+      for (int b = 0; b < static_cast<int>(bl.blocks.size()); ++b)
+        if (!bl.blocks[b].toroidal && bl.blocks[b].self_adjacent) targets.push_back(b);
     }
-    for (int b = 0; b < static_cast<int>(bl.blocks.size()) && target < 0; ++b) {
-      if (options.split_self_adjacent && !bl.blocks[b].toroidal && bl.blocks[b].self_adjacent) target = b;
-    }
-    if (target < 0) break;
-    const trace::BlockInfo& info = bl.blocks[target];
-    std::vector<int> axes;
-    if (torus && info.torus_axis >= 0) axes.push_back(info.torus_axis);
-    if (!torus) axes = info.self_axes;
-    axes = all_axes_after(axes);
+    if (targets.empty()) break;
     Stopwatch split_sw;
-    auto r = split_block(rm, tracer, snap, bl, target, axes, !torus);
-    st.seconds_split += split_sw.seconds();
-    if (!r) return r.error();
-    if (!r.value()) {
-      return make_error(ErrorCode::StageFailed,
-                        std::string("trace: SPLITTING_FAILED: no wall could be seeded to split ") +
-                            (torus ? "toroidal" : "self-adjacent") + " block " + std::to_string(target),
-                        {target});
+    for (std::size_t q = 0; q < targets.size(); ++q) {
+      const int target = targets[q];
+      const trace::BlockInfo& info = bl.blocks[target];
+      std::vector<int> axes;
+      if (torus && info.torus_axis >= 0) axes.push_back(info.torus_axis);
+      if (!torus) axes = info.self_axes;
+      axes = all_axes_after(axes);
+      auto r = split_block(rm, tracer, snap, bl, target, axes, !torus);
+      if (!r) return r.error();
+      if (!r.value()) {
+        if (q > 0) continue;
+        return make_error(ErrorCode::StageFailed,
+                          std::string("trace: SPLITTING_FAILED: no wall could be seeded to split ") +
+                              (torus ? "toroidal" : "self-adjacent") + " block " + std::to_string(target),
+                          {target});
+      }
+      (torus ? st.torus_splits : st.self_adjacent_splits)++;
+      log.verbose(std::string("trace: split ") + (torus ? "toroidal" : "self-adjacent") + " block " +
+                  std::to_string(target));
     }
-    (torus ? st.torus_splits : st.self_adjacent_splits)++;
-    log.verbose(std::string("trace: split ") + (torus ? "toroidal" : "self-adjacent") + " block " +
-                std::to_string(target));
+    st.seconds_split += split_sw.seconds();
   }
   st.seconds_blocks = sw.seconds() - st.seconds_split;
   for (const auto& info : bl.blocks) {
@@ -366,10 +371,16 @@ Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result, b
   }
   if (static_cast<int>(result.block.size()) != m.n_tets()) return fail("block map has the wrong size");
   std::vector<int> to_ours(bl.blocks.size(), -1);
+  std::vector<int> to_flood(bl.blocks.size() + 1, -1);
   for (int t = 0; t < m.n_tets(); ++t) {
     int& x = to_ours[bl.block_of[t]];
     if (x < 0) x = result.block[t];
-    if (x != result.block[t]) return fail("reported blocks differ from the flood fill", {t});
+    const int rb = result.block[t];
+    if (rb < 0 || rb >= static_cast<int>(bl.blocks.size()))
+      return fail("reported block ids differ from the flood fill", {t});
+    int& y = to_flood[rb];
+    if (y < 0) y = bl.block_of[t];
+    if (x != rb || y != bl.block_of[t]) return fail("reported blocks differ from the flood fill", {t});
   }
   return true;
 }

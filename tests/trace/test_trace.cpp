@@ -24,6 +24,9 @@ Rational edge_length(const ParamMesh& pm, int t, int a, int b) {
   return l;
 }
 
+// Number of refinement vertices on singular edges checked by check_singular_invariants.
+int g_pierced_checked = 0;
+
 // Invariants of mc.md §4.6 that validate_trace does not cover: singular edges stay singular with
 // the same total exact length, and (before reduction) the walls at a singular edge are exactly
 // its axis half-planes: q wall faces at an interior edge of q quarter turns, q - 1 interior wall
@@ -51,6 +54,42 @@ void check_singular_invariants(const ParamMesh& input, const TraceResult& res, b
       EXPECT_LE(walls, expected) << "edge " << e;
     } else {
       EXPECT_EQ(walls, expected) << "walls at singular edge " << e << " (" << q << " quarter turns)";
+    }
+  }
+  // A wall meets a singular edge only orthogonally: a vertex that refinement put on a singular
+  // edge lies on a wall face whose normal is the edge's axis (the axis is the same in every
+  // frame reached around the vertex, because the holonomy rotates about it).
+  if (!reduced) {
+    for (int e : out.singular_edges) {
+      const auto& ev = m.edge_vertices(e);
+      const int t0 = m.edge_tets(e)[0];
+      const Vec3Q d = res.mesh.param_of(t0, ev[1]) - res.mesh.param_of(t0, ev[0]);
+      int axis = 0;
+      while (sgn(d[axis]) == 0) ++axis;
+      for (int v : ev) {
+        if (res.input_vertex[v] >= 0) continue;
+        std::map<int, Rotation> frame{{t0, Rotation::identity()}};  // t0 chart -> tet chart
+        std::vector<int> todo{t0};
+        bool pierced = false;
+        while (!todo.empty() && !pierced) {
+          const int t = todo.back();
+          todo.pop_back();
+          for (int i = 0; i < 4; ++i) {
+            if (m.tet(t)[i] == v) continue;
+            const int h = m.tet_halfface(t, i);
+            if (res.mesh.wall_face[h >> 1]) {
+              const int nd = trace::normal_dir(res.mesh, t, i);
+              if (nd >= 0 && (trace::rotate_dir(frame[t].inverse(), nd) >> 1) == axis) pierced = true;
+            }
+            const int y = m.halfface_tet(h ^ 1);
+            if (y < 0 || frame.count(y)) continue;
+            frame[y] = out.rotation(h) * frame[t];
+            todo.push_back(y);
+          }
+        }
+        ++g_pierced_checked;
+        EXPECT_TRUE(pierced) << "new vertex " << v << " on singular edge " << e << " is not on an orthogonal wall";
+      }
     }
   }
   EXPECT_EQ(len_in.size(), len_out.size());
@@ -311,6 +350,7 @@ TEST(TraceData, SmallSamplesTracedFromScratch) {
       {"mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex", -1},
       {"mc3d-samples/hex-me/s07c_notch_MC.hexex", -1},
   };
+  g_pierced_checked = 0;
   for (const Sample& s : samples) {
     auto pm = load_param_mesh(test::data_path(s.path));
     ASSERT_TRUE(pm.ok()) << pm.error().message;
@@ -319,6 +359,7 @@ TEST(TraceData, SmallSamplesTracedFromScratch) {
     if (s.stored_blocks > 0) {
       EXPECT_EQ(stored->blocks, s.stored_blocks) << s.path;
     }
+    run(*pm, no_reduce());
     const TraceResult r = run(*pm);
     if (s.stored_blocks == 1) {
       EXPECT_EQ(r.stats.after_reduction.blocks, 1) << s.path;
@@ -326,6 +367,7 @@ TEST(TraceData, SmallSamplesTracedFromScratch) {
     std::printf("%-40.40s stored %d blocks, traced %d before / %d after reduction\n", s.path,
                 stored->blocks, r.stats.before_reduction.blocks, r.stats.after_reduction.blocks);
   }
+  EXPECT_GT(g_pierced_checked, 0);  // s07c_notch has singular edges split by orthogonal walls
 }
 
 // --- CLI ---------------------------------------------------------------------------------------
