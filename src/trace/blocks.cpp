@@ -26,7 +26,7 @@ FaceTransitions FaceTransitions::from_analysis(const ParamMesh& pm, const ParamA
   return ft;
 }
 
-Result<Snapshot> make_snapshot(const RefineMesh& rm, const ParamMesh& input) {
+Result<Snapshot> make_snapshot(RefineMesh& rm, const ParamMesh& input) {
   Snapshot s;
   std::vector<int> vmap(rm.n_vertices(), -1);
   std::vector<Tet> tets;
@@ -43,7 +43,7 @@ Result<Snapshot> make_snapshot(const RefineMesh& rm, const ParamMesh& input) {
         s.refine_vertex.push_back(v);
       }
       tv[i] = vmap[v];
-      chart.push_back(rm.param(t, i));
+      chart.push_back(rm.take_param(t, i));
     }
     tets.push_back(tv);
     s.refine_tet.push_back(t);
@@ -91,6 +91,11 @@ Result<Snapshot> make_snapshot(const RefineMesh& rm, const ParamMesh& input) {
       s.pm.feature_vertex[v] = rm.is_feature_vertex(s.refine_vertex[v]) ? 1 : 0;
   }
   return s;
+}
+
+void restore_charts(RefineMesh& rm, const Snapshot& snap) {
+  for (int t = 0; t < snap.pm.mesh.n_tets(); ++t)
+    for (int i = 0; i < 4; ++i) rm.restore_param(snap.refine_tet[t], i, snap.pm.param(t, i));
 }
 
 int normal_dir(const ParamMesh& pm, int t, int i) {
@@ -143,10 +148,11 @@ void check_cuboid(const ParamMesh& pm, const std::vector<char>& wall, Blocks& bl
   const TetMesh& m = pm.mesh;
   bool first = true;
   Rational vol6 = 0;
+  Vec3Q moved;
   for (int t : info.tets) {
-    const Transition& T = bl.to_block[t];
     for (int i = 0; i < 4; ++i) {
-      const Vec3Q p = T.apply(pm.param(t, i));
+      if (!bl.identity_frame(t)) moved = bl.to_block(t).apply(pm.param(t, i));
+      const Vec3Q& p = bl.identity_frame(t) ? pm.param(t, i) : moved;
       for (int c = 0; c < 3; ++c) {
         if (first || p[c] < info.lo[c]) info.lo[c] = p[c];
         if (first || p[c] > info.hi[c]) info.hi[c] = p[c];
@@ -169,7 +175,7 @@ void check_cuboid(const ParamMesh& pm, const std::vector<char>& wall, Blocks& bl
     return;
   }
   for (int t : info.tets) {
-    const Transition& T = bl.to_block[t];
+    const Transition& T = bl.to_block(t);
     for (int i = 0; i < 4; ++i) {
       if (!wall[m.tet_face(t, i)]) continue;
       const int d = normal_dir(pm, t, i);
@@ -179,9 +185,12 @@ void check_cuboid(const ParamMesh& pm, const std::vector<char>& wall, Blocks& bl
       }
       const int db = rotate_dir(T.rotation, d);
       const int axis = db >> 1;
-      const Vec3Q p = T.apply(pm.param(t, (i + 1) % 4));
+      // Coordinate `axis` of the block frame is read from source axis T.rotation.axis(axis).
+      const Rational& src = pm.param(t, (i + 1) % 4)[T.rotation.axis(axis)];
+      const Rational value = T.rotation.sign(axis) > 0 ? Rational(src + T.translation[axis])
+                                                       : Rational(T.translation[axis] - src);
       const Rational& want = (db & 1) ? info.lo[axis] : info.hi[axis];
-      if (p[axis] != want) {
+      if (value != want) {
         info.problem = "wall face of tet " + std::to_string(t) + " inside the box";
         return;
       }
@@ -198,8 +207,7 @@ Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
   const int n = m.n_tets();
   Blocks bl;
   bl.block_of.assign(n, -1);
-  bl.to_block.assign(n, Transition::identity());
-  std::vector<char> identity(n, 1);  // to_block[t] is the identity
+  bl.frame_id.assign(n, -1);
   std::vector<int> queue;
   for (int root = 0; root < n; ++root) {
     if (bl.block_of[root] >= 0) continue;
@@ -218,23 +226,22 @@ Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
         if (y < 0) continue;
         const bool step_id = tr.id[h >> 1] < 2;
         // chart of y -> chart of x -> block frame
+        const bool cand_id = bl.identity_frame(x) && step_id;
         Transition cand;
-        bool cand_id = identity[x] && step_id;
-        if (!cand_id) {
-          cand = step_id ? bl.to_block[x] : tr.of_halfface(h ^ 1).then(bl.to_block[x]);
-        }
+        if (!cand_id) cand = step_id ? bl.to_block(x) : tr.of_halfface(h ^ 1).then(bl.to_block(x));
+        const bool cand_is_id = cand_id || cand.is_identity();
         if (bl.block_of[y] < 0) {
           bl.block_of[y] = b;
-          identity[y] = cand_id || cand.is_identity();
-          if (!identity[y]) bl.to_block[y] = std::move(cand);
+          if (!cand_is_id) {
+            bl.frame_id[y] = static_cast<int>(bl.frames.size());
+            bl.frames.push_back(std::move(cand));
+          }
           queue.push_back(y);
         } else if (!info.toroidal) {
-          const bool same = (cand_id || cand.is_identity()) ? identity[y] != 0
-                                                             : (!identity[y] && cand == bl.to_block[y]);
+          const bool same = cand_is_id ? bl.identity_frame(y) : (!bl.identity_frame(y) && cand == bl.to_block(y));
           if (!same) {
             info.toroidal = true;
-            const Transition h_loop =
-                (cand_id ? Transition::identity() : cand).inverse().then(bl.to_block[y]);
+            const Transition h_loop = (cand_is_id ? Transition::identity() : cand).inverse().then(bl.to_block(y));
             if (h_loop.rotation.is_identity()) {
               for (int c = 0; c < 3 && info.torus_axis < 0; ++c)
                 if (sgn(h_loop.translation[c]) != 0) info.torus_axis = c;
@@ -257,10 +264,10 @@ Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
     BlockInfo& info = bl.blocks[b];
     info.self_adjacent = true;
     const int d = normal_dir(pm, t0, m.halfface_local(2 * f));
-    if (d >= 0) add_axis(info.self_axes, rotate_dir(bl.to_block[t0].rotation, d) >> 1);
+    if (d >= 0) add_axis(info.self_axes, rotate_dir(bl.to_block(t0).rotation, d) >> 1);
   }
   // Across edges: the same block in two sectors of the edge.
-  std::vector<int> sector_block;
+  std::vector<int> sector_block, sorted;
   for (int e = 0; e < m.n_edges(); ++e) {
     const auto tets = m.edge_tets(e);
     const auto faces = m.edge_faces(e);
@@ -272,7 +279,8 @@ Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
     }
     // A closed ring whose first face is not a wall: the last sector continues into the first.
     if (closed && !wall[faces[0]] && sector_block.size() > 1) sector_block.pop_back();
-    std::vector<int> sorted = sector_block;
+    if (sector_block.size() < 2) continue;
+    sorted.assign(sector_block.begin(), sector_block.end());
     std::sort(sorted.begin(), sorted.end());
     for (std::size_t j = 1; j < sorted.size(); ++j) {
       if (sorted[j] != sorted[j - 1]) continue;
@@ -285,7 +293,7 @@ Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
       const Vec3Q& pb = pm.param_of(t, ev[1]);
       for (int c = 0; c < 3; ++c) {
         if (pa[c] != pb[c]) continue;
-        add_axis(info.self_axes, rotate_dir(bl.to_block[t].rotation, 2 * c) >> 1);
+        add_axis(info.self_axes, rotate_dir(bl.to_block(t).rotation, 2 * c) >> 1);
       }
     }
   }

@@ -34,7 +34,10 @@ struct Snapshot {
   std::vector<std::int8_t> special;  // per edge: quarter turns of a singular edge / crease, else 0
   std::vector<char> boundary_edge;   // per edge
 };
-Result<Snapshot> make_snapshot(const RefineMesh& rm, const ParamMesh& input);
+/// Builds the snapshot. The exact charts are moved out of rm (no second copy of the largest
+/// data); call restore_charts before refining rm further.
+Result<Snapshot> make_snapshot(RefineMesh& rm, const ParamMesh& input);
+void restore_charts(RefineMesh& rm, const Snapshot& snap);
 
 /// Direction of a halfface normal as 2 * axis + (negative ? 1 : 0), in the chart of tet t, for
 /// the face of t opposite local vertex i; -1 if the face is not on an iso-plane.
@@ -55,7 +58,14 @@ struct BlockInfo {
 
 struct Blocks {
   std::vector<int> block_of;          // per tet
-  std::vector<Transition> to_block;   // per tet: tet chart -> block frame
+  std::vector<int> frame_id;          // per tet: -1 (identity) or index into frames
+  std::vector<Transition> frames;
+  /// Transition of tet t's chart into its block's frame.
+  const Transition& to_block(int t) const {
+    static const Transition kIdentity;
+    return frame_id[t] < 0 ? kIdentity : frames[frame_id[t]];
+  }
+  bool identity_frame(int t) const { return frame_id[t] < 0; }
   std::vector<BlockInfo> blocks;
   int toroidal() const;
   int self_adjacent() const;

@@ -254,6 +254,8 @@ bool Complex::removable(int root, const ReduceOptions& options) const {
       const int e = m.find_edge(v[k], v[(k + 1) % 3]);
       if (!is_arc(e)) continue;
       if (feature_edge_[e]) return false;
+      for (int u : m.edge_vertices(e))
+        if (pm_.has_features && pm_.feature_vertex[u]) return false;
       if (options.keep_singular_walls) {
         if (special_[e] != 0) return false;
         for (int u : m.edge_vertices(e)) {

@@ -22,6 +22,8 @@ RefineMesh::RefineMesh(const ParamMesh& pm, const ParamAnalysis& pa) {
   wdist_.assign(nt, {0, 0, 0, 0});
   chart_ = pm.chart;
   chart_d_ = pm.chart_d;
+  slot_.resize(nt);
+  for (int t = 0; t < nt; ++t) slot_[t] = t;
   alive_.assign(nt, 1);
   n_alive_ = nt;
   origin_.resize(nt);
@@ -127,8 +129,14 @@ int RefineMesh::new_tet(const std::array<int, 4>& v, int origin) {
   tr_.push_back({0, 0, 0, 0});
   flags_.push_back({0, 0, 0, 0});
   wdist_.push_back({0, 0, 0, 0});
-  chart_.resize(chart_.size() + 4);
-  chart_d_.resize(chart_d_.size() + 4);
+  if (!free_slots_.empty()) {
+    slot_.push_back(free_slots_.back());
+    free_slots_.pop_back();
+  } else {
+    slot_.push_back(static_cast<int>(chart_.size() / 4));
+    chart_.resize(chart_.size() + 4);
+    chart_d_.resize(chart_d_.size() + 4);
+  }
   alive_.push_back(1);
   origin_.push_back(origin);
   child_begin_.push_back(-1);
@@ -139,6 +147,9 @@ int RefineMesh::new_tet(const std::array<int, 4>& v, int origin) {
 
 void RefineMesh::kill(int t, int first_child, int n_children) {
   alive_[t] = 0;
+  for (int i = 0; i < 4; ++i) chart_[4 * static_cast<std::size_t>(slot_[t]) + i] = Vec3Q();  // frees the limbs
+  free_slots_.push_back(slot_[t]);
+  slot_[t] = -1;
   child_begin_[t] = first_child;
   child_count_[t] = n_children;
   --n_alive_;
@@ -199,8 +210,7 @@ int RefineMesh::split_edge(int t, int a, int b, const Rational& s) {
       v[slot] = n;
       const int c = new_tet(v, origin_[x]);
       for (int i = 0; i < 4; ++i) {
-        chart_[4 * static_cast<std::size_t>(c) + i] = i == slot ? np : param(x, i);
-        chart_d_[4 * static_cast<std::size_t>(c) + i] = i == slot ? nd : param_d(x, i);
+        set_param(c, i, i == slot ? np : param(x, i), i == slot ? nd : param_d(x, i));
       }
       kids[q][which] = c;
     }
@@ -263,8 +273,7 @@ int RefineMesh::split_face(int t, int i, const std::array<Rational, 3>& w) {
       v[slot] = n;
       const int c = new_tet(v, origin_[sd.tet]);
       for (int j = 0; j < 4; ++j) {
-        chart_[4 * static_cast<std::size_t>(c) + j] = j == slot ? np : param(sd.tet, j);
-        chart_d_[4 * static_cast<std::size_t>(c) + j] = j == slot ? nd : param_d(sd.tet, j);
+        set_param(c, j, j == slot ? np : param(sd.tet, j), j == slot ? nd : param_d(sd.tet, j));
       }
       sd.kids[k] = c;
     }
@@ -315,8 +324,7 @@ int RefineMesh::split_tet(int t, const std::array<Rational, 4>& w) {
     v[k] = n;
     const int c = new_tet(v, origin_[t]);
     for (int j = 0; j < 4; ++j) {
-      chart_[4 * static_cast<std::size_t>(c) + j] = j == k ? np : param(t, j);
-      chart_d_[4 * static_cast<std::size_t>(c) + j] = j == k ? nd : param_d(t, j);
+      set_param(c, j, j == k ? np : param(t, j), j == k ? nd : param_d(t, j));
     }
     kids[k] = c;
   }

@@ -49,9 +49,12 @@ class RefineMesh {
   }
   bool contains(int t, int v) const { return local(t, v) >= 0; }
   /// Chart value of local vertex i of tet t (exact) and its double copy.
-  const Vec3Q& param(int t, int i) const { return chart_[4 * static_cast<std::size_t>(t) + i]; }
-  const Vec3d& param_d(int t, int i) const { return chart_d_[4 * static_cast<std::size_t>(t) + i]; }
+  const Vec3Q& param(int t, int i) const { return chart_[4 * static_cast<std::size_t>(slot_[t]) + i]; }
+  const Vec3d& param_d(int t, int i) const { return chart_d_[4 * static_cast<std::size_t>(slot_[t]) + i]; }
   const Vec3d& position(int v) const { return pos_[v]; }
+  /// Moves the exact chart of alive tet t out (for a snapshot; restore_param puts it back).
+  Vec3Q take_param(int t, int i) { return std::move(chart_[4 * static_cast<std::size_t>(slot_[t]) + i]); }
+  void restore_param(int t, int i, const Vec3Q& q) { chart_[4 * static_cast<std::size_t>(slot_[t]) + i] = q; }
   /// Input tet this tet was refined from.
   int origin(int t) const { return origin_[t]; }
 
@@ -121,8 +124,15 @@ class RefineMesh {
   std::vector<std::array<int, 4>> tv_, adj_, tr_;
   std::vector<std::array<std::uint8_t, 4>> flags_;
   std::vector<std::array<double, 4>> wdist_;
+  void set_param(int t, int i, const Vec3Q& q, const Vec3d& d) {
+    chart_[4 * static_cast<std::size_t>(slot_[t]) + i] = q;
+    chart_d_[4 * static_cast<std::size_t>(slot_[t]) + i] = d;
+  }
+  // Charts live in slots of 4 corners; a dead tet's slot is recycled (its chart is never read
+  // again: children carry the same frame), so memory follows the alive tets.
   std::vector<Vec3Q> chart_;
   std::vector<Vec3d> chart_d_;
+  std::vector<int> slot_, free_slots_;
   std::vector<char> alive_;
   std::vector<int> origin_, child_begin_, child_count_;
   std::vector<Transition> transitions_;

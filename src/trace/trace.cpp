@@ -4,7 +4,9 @@
 #include "trace/trace.h"
 
 #include <algorithm>
+#include <memory>
 #include <string>
+#include <unordered_map>
 
 #include "core/predicates.h"
 #include "trace/blocks.h"
@@ -62,7 +64,7 @@ Result<bool> split_block(RefineMesh& rm, Tracer& tracer, const Snapshot& snap, c
   const trace::BlockInfo& info = bl.blocks[b];
   auto tet_axis = [&](int t, int axis) {
     int sg = 1;
-    return bl.to_block[t].rotation.inverse().image_of_axis(axis, sg);
+    return bl.to_block(t).rotation.inverse().image_of_axis(axis, sg);
   };
   // Candidate source edges: edges of the block's wall faces, in a deterministic order.
   std::vector<int> edges;
@@ -85,7 +87,7 @@ Result<bool> split_block(RefineMesh& rm, Tracer& tracer, const Snapshot& snap, c
         const int t = m.halfface_tet(2 * f + s);
         if (t < 0 || bl.block_of[t] != b) continue;
         const int d = trace::normal_dir(pm, t, m.halfface_local(2 * f + s));
-        if (d >= 0 && (rotate_dir(bl.to_block[t].rotation, d) >> 1) == axis) return true;
+        if (d >= 0 && (rotate_dir(bl.to_block(t).rotation, d) >> 1) == axis) return true;
       }
     }
     return false;
@@ -161,8 +163,10 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
   Stopwatch sw;
   const ParamAnalysis pa = analyze(input);
   if (auto ok = check_input(input, pa); !ok) return ok.error();
-  RefineMesh rm(input, pa);
-  Tracer tracer(rm);
+  auto rm_owner = std::make_unique<RefineMesh>(input, pa);
+  auto tracer_owner = std::make_unique<Tracer>(*rm_owner);
+  RefineMesh& rm = *rm_owner;
+  Tracer& tracer = *tracer_owner;
   if (auto r = tracer.spawn_sources(input, pa); !r) return r.error();
   st.seconds_spawn = sw.seconds();
   sw.reset();
@@ -204,6 +208,7 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
         if (!bl.blocks[b].toroidal && bl.blocks[b].self_adjacent) targets.push_back(b);
     }
     if (targets.empty()) break;
+    trace::restore_charts(rm, snap);
     Stopwatch split_sw;
     for (std::size_t q = 0; q < targets.size(); ++q) {
       const int target = targets[q];
@@ -228,6 +233,17 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
     st.seconds_split += split_sw.seconds();
   }
   st.seconds_blocks = sw.seconds() - st.seconds_split;
+  // The refinement is done: keep the maps back to the input and release the mutable mesh.
+  result.input_tet.resize(snap.refine_tet.size());
+  for (std::size_t t = 0; t < snap.refine_tet.size(); ++t) result.input_tet[t] = rm.origin(snap.refine_tet[t]);
+  result.input_vertex.resize(snap.refine_vertex.size());
+  for (std::size_t v = 0; v < snap.refine_vertex.size(); ++v)
+    result.input_vertex[v] = snap.refine_vertex[v] < input.mesh.n_vertices() ? snap.refine_vertex[v] : -1;
+  st.motorcycles = tracer.traced();
+  st.edge_splits = tracer.edge_splits();
+  st.face_splits = tracer.face_splits();
+  tracer_owner.reset();
+  rm_owner.reset();
   for (const auto& info : bl.blocks) {
     if (info.toroidal) {
       return make_error(ErrorCode::StageFailed,
@@ -269,11 +285,6 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
   for (int f = 0; f < result.mesh.mesh.n_faces(); ++f)
     if (!result.mesh.wall_face[f]) result.mesh.wall_distance[f] = 0;
   result.block = cx.block_ids();
-  result.input_vertex.resize(snap.refine_vertex.size());
-  for (std::size_t v = 0; v < snap.refine_vertex.size(); ++v)
-    result.input_vertex[v] = snap.refine_vertex[v] < input.mesh.n_vertices() ? snap.refine_vertex[v] : -1;
-  result.input_tet.resize(snap.refine_tet.size());
-  for (std::size_t t = 0; t < snap.refine_tet.size(); ++t) result.input_tet[t] = rm.origin(snap.refine_tet[t]);
   if (options.reduce) {
     // Self-adjacency after reduction, from a fresh discovery on the final walls.
     const Blocks fin = trace::discover_blocks(result.mesh, result.mesh.wall_face, snap.transitions);
@@ -285,9 +296,6 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
   st.tets = result.mesh.mesh.n_tets();
   st.walls = result.mesh.n_walls();
   st.interior_walls = st.walls - result.mesh.mesh.n_boundary_faces();
-  st.motorcycles = tracer.traced();
-  st.edge_splits = tracer.edge_splits();
-  st.face_splits = tracer.face_splits();
   st.seconds_output = sw.seconds();
   return result;
 }
@@ -325,12 +333,24 @@ Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result, b
   if (pa.inverted_tets + pa.degenerate_tets > 0) return fail("refined map has non-positive tets");
   // Exact volume conservation and containment per input tet.
   std::vector<Rational> vol(input.mesh.n_tets(), Rational(0));
+  std::unordered_map<std::uint64_t, int> first_corner;
   for (int t = 0; t < m.n_tets(); ++t) {
     const int o = result.input_tet[t];
     if (o < 0 || o >= input.mesh.n_tets()) return fail("tet " + std::to_string(t) + " maps to no input tet", {t});
     vol[o] += det3(pm.param(t, 0), pm.param(t, 1), pm.param(t, 2), pm.param(t, 3));
     for (int i = 0; i < 4; ++i) {
       const Vec3Q& p = pm.param(t, i);
+      // Each (input tet, vertex) pair is tested once; later corners must repeat its parameter.
+      const std::uint64_t key = (static_cast<std::uint64_t>(o) << 32) | static_cast<std::uint32_t>(m.tet(t)[i]);
+      const auto [it, fresh] = first_corner.emplace(key, 4 * t + i);
+      if (!fresh) {
+        if (pm.param(it->second / 4, it->second % 4) != p)
+          return fail("vertex " + std::to_string(m.tet(t)[i]) + " has two parameters in input tet " + std::to_string(o), {t});
+        continue;
+      }
+      const int iv = result.input_vertex.size() == static_cast<std::size_t>(m.n_vertices()) ? result.input_vertex[m.tet(t)[i]] : -1;
+      const int li = iv >= 0 ? input.mesh.local_vertex(o, iv) : -1;
+      if (li >= 0 && input.param(o, li) == p) continue;  // a corner of the input tet itself
       for (int f = 0; f < 4; ++f) {
         Vec3Q q[4];
         for (int j = 0; j < 4; ++j) q[j] = j == f ? p : input.param(o, j);

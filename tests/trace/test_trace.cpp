@@ -172,6 +172,8 @@ TEST(RefineMesh, RandomSplitsKeepExactInvariants) {
   }
   auto snap = trace::make_snapshot(rm, pm);
   ASSERT_TRUE(snap.ok()) << snap.error().message;
+  trace::restore_charts(rm, *snap);
+  EXPECT_EQ(rm.volume6_per_origin(pm.mesh.n_tets()), before);
   EXPECT_TRUE(analyze(snap->pm).seamless());
   EXPECT_EQ(snap->pm.mesh.n_tets(), rm.n_alive_tets());
 }
@@ -286,6 +288,30 @@ TEST(Trace, ScrambledChartsGiveTheSameCounts) {
     const TraceResult r = run(ringm, no_reduce());
     EXPECT_EQ(r.stats.toroidal_found, 1);
     EXPECT_EQ(r.stats.before_reduction.blocks, 1);
+  }
+}
+
+TEST(Trace, FeatureVertexSpawnsWalls) {
+  // A feature vertex at the centre of the top face of the unit cube: walls u = 1/2 and v = 1/2
+  // leave it downwards and cut the cube into 4 blocks, which the reduction keeps (features are
+  // preserved). In the perturbed mesh no axis-aligned edge leaves the vertex, so tracing must
+  // first refine around it.
+  for (std::uint64_t perturb : {0u, 4u}) {
+    ParamMesh pm = test::grid_prism({{0, 0}}, 2, perturb);
+    pm.has_features = true;
+    int centre = -1;
+    for (int v = 0; v < pm.mesh.n_vertices(); ++v) {
+      const Vec3d& p = pm.mesh.position(v);
+      if (p[2] == 1.0 && std::abs(p[0] - 0.5) < 0.2 && std::abs(p[1] - 0.5) < 0.2) centre = v;
+    }
+    ASSERT_GE(centre, 0);
+    pm.feature_vertex[centre] = 1;
+    const TraceResult r = run(pm, no_reduce());
+    EXPECT_EQ(r.stats.before_reduction.blocks, 4) << "perturb " << perturb;
+    EXPECT_EQ(run(pm).stats.after_reduction.blocks, 4) << "perturb " << perturb;
+    if (perturb != 0) {
+      EXPECT_GT(r.stats.edge_splits + r.stats.face_splits, 0);
+    }
   }
 }
 
