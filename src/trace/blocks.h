@@ -92,7 +92,7 @@ class Complex {
   /// special: per edge quarter turns of singular edges and creases (0 otherwise); feature_edge
   /// per edge (may be empty).
   Complex(const ParamMesh& pm, const FaceTransitions& tr, std::vector<char> wall,
-          std::vector<std::int8_t> special, const std::vector<int>& block_of);
+          std::vector<std::int8_t> special, const Blocks& blocks);
 
   /// Counts of the current configuration (blocks from the block union-find).
   Result<bool> count(int& patches, int& arcs, int& nodes) const;
@@ -113,16 +113,30 @@ class Complex {
   int find_patch(int f) const;
   int find_block(int b) const;
   void unite_patches(int f, int g);
-  bool removable(int root, const ReduceOptions& options) const;
+  bool removable(int root, const ReduceOptions& options);
+  /// Would removing patch `root` (between blocks b1 and b2) merge patches into a non-rectangle?
+  /// The builder derives patches from the walls alone, so every merge must give a rectangle.
+  bool merges_into_rectangles(int root, int b1, int b2);
   void remove(int root);
   bool shares_more(int b1, int b2, int root) const;
   int local_face(int t, int f) const;
+  /// Transition of tet t's chart into the frame of its (merged) block.
+  Transition root_frame(int t) const;
+  /// True if the faces of the patches `roots` together form one rectangle: exact areas in a
+  /// common frame, each face read from its halfface in block b1 or b2 (frame of b2 mapped by
+  /// b2_to_b1).
+  bool union_is_rectangle(const std::vector<int>& roots, int b1, int b2, const Transition& b2_to_b1) const;
+  /// Transition from the frame of block root `from` into that of `to` across a face of patch root.
+  Transition frame_across(int root, int from, int to) const;
 
   const ParamMesh& pm_;
   const FaceTransitions& tr_;
   std::vector<char> wall_;
   std::vector<std::int8_t> special_;
+  const Blocks& blocks_;
   std::vector<int> tet_block_;               // initial block per tet
+  std::vector<Transition> block_to_root_;    // per initial block: its frame -> its root's frame
+  std::vector<std::vector<int>> members_;    // per block root: the initial blocks in it
   mutable std::vector<int> patch_parent_;    // per face
   mutable std::vector<int> block_parent_;    // per initial block
   std::vector<std::vector<int>> patch_faces_;   // per patch root

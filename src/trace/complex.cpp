@@ -12,13 +12,18 @@
 namespace hexquant::trace {
 
 Complex::Complex(const ParamMesh& pm, const FaceTransitions& tr, std::vector<char> wall,
-                 std::vector<std::int8_t> special, const std::vector<int>& block_of)
-    : pm_(pm), tr_(tr), wall_(std::move(wall)), special_(std::move(special)), tet_block_(block_of) {
+                 std::vector<std::int8_t> special, const Blocks& blocks)
+    : pm_(pm), tr_(tr), wall_(std::move(wall)), special_(std::move(special)), blocks_(blocks),
+      tet_block_(blocks.block_of) {
   const TetMesh& m = pm.mesh;
-  int nb = 0;
-  for (int b : block_of) nb = std::max(nb, b + 1);
+  const std::vector<int>& block_of = blocks.block_of;
+  const int nb = static_cast<int>(blocks.blocks.size());
   block_parent_.resize(nb);
   std::iota(block_parent_.begin(), block_parent_.end(), 0);
+  block_to_root_.assign(nb, Transition::identity());
+  members_.resize(nb);
+  for (int b = 0; b < nb; ++b) members_[b] = {b};
+
   block_tets_.resize(nb);
   for (int t = 0; t < m.n_tets(); ++t) block_tets_[block_of[t]].push_back(t);
   feature_edge_.assign(m.n_edges(), 0);
@@ -62,6 +67,121 @@ int Complex::local_face(int t, int f) const {
   for (int i = 0; i < 4; ++i)
     if (pm_.mesh.tet_face(t, i) == f) return i;
   return -1;
+}
+
+Transition Complex::root_frame(int t) const {
+  return blocks_.to_block(t).then(block_to_root_[tet_block_[t]]);
+}
+
+// `from` and `to` are the block roots on the two sides of patch `root`.
+Transition Complex::frame_across(int root, int from, int to) const {
+  const TetMesh& m = pm_.mesh;
+  const int f = patch_faces_[root][0];
+  int tt = m.halfface_tet(2 * f), tf = m.halfface_tet(2 * f + 1), hf = 2 * f + 1;
+  if (find_block(tet_block_[tt]) != to) {
+    std::swap(tt, tf);
+    hf = 2 * f;
+  }
+  (void)from;  // the other side
+  return root_frame(tf).inverse().then(tr_.of_halfface(hf)).then(root_frame(tt));
+}
+
+bool Complex::union_is_rectangle(const std::vector<int>& roots, int b1, int b2,
+                                 const Transition& b2_to_b1) const {
+  const TetMesh& m = pm_.mesh;
+  bool first = true;
+  int axis = -1;
+  Rational area2 = 0;
+  std::array<Rational, 2> lo, hi;
+  for (int r : roots) {
+    for (int f : patch_faces_[r]) {
+      int t = -1, s = 0;
+      for (int side = 0; side < 2 && t < 0; ++side) {
+        const int x = m.halfface_tet(2 * f + side);
+        if (x < 0) continue;
+        const int b = find_block(tet_block_[x]);
+        if (b == b1 || b == b2) {
+          t = x;
+          s = side;
+        }
+      }
+      if (t < 0) return false;
+      Transition T = root_frame(t);
+      if (find_block(tet_block_[t]) == b2 && b2 != b1) T = T.then(b2_to_b1);
+      const int li = m.halfface_local(2 * f + s);
+      std::array<Vec3Q, 3> p;
+      for (int k = 0; k < 3; ++k) p[k] = T.apply(pm_.param(t, (li + 1 + k) % 4));
+      int a = -1;
+      for (int c = 0; c < 3; ++c)
+        if (p[0][c] == p[1][c] && p[1][c] == p[2][c]) a = c;
+      if (a < 0 || (axis >= 0 && a != axis)) return false;
+      axis = a;
+      const int u = (a + 1) % 3, v = (a + 2) % 3;
+      Rational cr = (p[1][u] - p[0][u]) * (p[2][v] - p[0][v]) - (p[1][v] - p[0][v]) * (p[2][u] - p[0][u]);
+      area2 += sgn(cr) < 0 ? Rational(-cr) : cr;
+      for (int k = 0; k < 3; ++k) {
+        for (int d = 0; d < 2; ++d) {
+          const Rational& x = p[k][d == 0 ? u : v];
+          if (first || x < lo[d]) lo[d] = x;
+          if (first || x > hi[d]) hi[d] = x;
+        }
+        first = false;
+      }
+    }
+  }
+  return !first && area2 == 2 * (hi[0] - lo[0]) * (hi[1] - lo[1]);
+}
+
+bool Complex::merges_into_rectangles(int root, int b1, int b2) {
+  const TetMesh& m = pm_.mesh;
+  const std::vector<int>& faces = patch_faces_[root];
+  std::vector<int> edges;
+  for (int f : faces) {
+    wall_[f] = 0;
+    const auto& v = m.face_vertices(f);
+    for (int k = 0; k < 3; ++k) edges.push_back(m.find_edge(v[k], v[(k + 1) % 3]));
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  // Groups of patch roots joined by edges that stop being arcs.
+  std::vector<std::pair<int, int>> joins;
+  for (int e : edges) {
+    if (is_arc(e)) continue;
+    int a = -1, b = -1;
+    for (int f : m.edge_faces(e)) {
+      if (!wall_[f]) continue;
+      (a < 0 ? a : b) = f;
+    }
+    if (a < 0 || b < 0) continue;
+    const int ra = find_patch(a), rb = find_patch(b);
+    if (ra != rb) joins.push_back({ra, rb});
+  }
+  for (int f : faces) wall_[f] = 1;
+  if (joins.empty()) return true;
+  std::vector<int> roots;
+  for (const auto& [a, b] : joins) {
+    roots.push_back(a);
+    roots.push_back(b);
+  }
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+  std::vector<int> parent(roots.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto idx = [&](int r) { return static_cast<int>(std::lower_bound(roots.begin(), roots.end(), r) - roots.begin()); };
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& [a, b] : joins) parent[find(idx(a))] = find(idx(b));
+  const Transition b2_to_b1 = frame_across(root, b2, b1);
+  for (std::size_t g = 0; g < roots.size(); ++g) {
+    if (find(static_cast<int>(g)) != static_cast<int>(g)) continue;
+    std::vector<int> group;
+    for (std::size_t x = 0; x < roots.size(); ++x)
+      if (find(static_cast<int>(x)) == static_cast<int>(g)) group.push_back(roots[x]);
+    if (!union_is_rectangle(group, b1, b2, b2_to_b1)) return false;
+  }
+  return true;
 }
 
 int Complex::find_patch(int f) const {
@@ -240,7 +360,7 @@ bool Complex::shares_more(int b1, int b2, int root) const {
   return false;
 }
 
-bool Complex::removable(int root, const ReduceOptions& options) const {
+bool Complex::removable(int root, const ReduceOptions& options) {
   const TetMesh& m = pm_.mesh;
   const std::vector<int>& faces = patch_faces_[root];
   if (faces.empty() || m.is_boundary_face(faces[0])) return false;
@@ -278,15 +398,18 @@ bool Complex::removable(int root, const ReduceOptions& options) const {
     }
   }
   if (options.avoid_self_adjacency && shares_more(b1, b2, root)) return false;
-  return true;
+  return merges_into_rectangles(root, b1, b2);
 }
 
 void Complex::remove(int root) {
   const TetMesh& m = pm_.mesh;
+  const int b1 = find_block(tet_block_[m.halfface_tet(2 * patch_faces_[root][0])]);
+  const int b2 = find_block(tet_block_[m.halfface_tet(2 * patch_faces_[root][0] + 1)]);
+  const bool keep1 = block_tets_[b1].size() >= block_tets_[b2].size();
+  const int keep = keep1 ? b1 : b2, gone = keep1 ? b2 : b1;
+  const Transition gone_to_keep = frame_across(root, gone, keep);
   std::vector<int> faces = std::move(patch_faces_[root]);
   patch_faces_[root].clear();
-  const int b1 = find_block(tet_block_[m.halfface_tet(2 * faces[0])]);
-  const int b2 = find_block(tet_block_[m.halfface_tet(2 * faces[0] + 1)]);
   std::vector<int> edges;
   for (int f : faces) {
     wall_[f] = 0;
@@ -295,9 +418,12 @@ void Complex::remove(int root) {
   }
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  // Merge blocks (smaller tet list into the larger).
-  const bool keep1 = block_tets_[b1].size() >= block_tets_[b2].size();
-  const int keep = keep1 ? b1 : b2, gone = keep1 ? b2 : b1;
+  // Merge blocks (smaller tet list into the larger); re-chart the smaller one's frames.
+  {
+    for (int ob : members_[gone]) block_to_root_[ob] = block_to_root_[ob].then(gone_to_keep);
+    members_[keep].insert(members_[keep].end(), members_[gone].begin(), members_[gone].end());
+    members_[gone].clear();
+  }
   block_parent_[gone] = keep;
   block_tets_[keep].insert(block_tets_[keep].end(), block_tets_[gone].begin(), block_tets_[gone].end());
   block_tets_[gone].clear();

@@ -258,7 +258,7 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
 
   // Counts before reduction, then the reduction.
   sw.reset();
-  Complex cx(snap.pm, snap.transitions, snap.pm.wall_face, snap.special, bl.block_of);
+  Complex cx(snap.pm, snap.transitions, snap.pm.wall_face, snap.special, bl);
   {
     auto& c = st.before_reduction;
     if (auto r = cx.count(c.patches, c.arcs, c.nodes); !r) return r.error();
@@ -316,7 +316,7 @@ Result<ComplexCounts> count_complex(const ParamMesh& pm) {
   c.blocks = static_cast<int>(bl.blocks.size());
   c.toroidal_blocks = bl.toroidal();
   c.self_adjacent_blocks = bl.self_adjacent();
-  Complex cx(pm, ft, wall, special, bl.block_of);
+  Complex cx(pm, ft, wall, special, bl);
   if (auto r = cx.count(c.patches, c.arcs, c.nodes); !r) return r.error();
   return c;
 }
