@@ -97,6 +97,9 @@ class Complex {
   /// Counts of the current configuration (blocks from the block union-find).
   Result<bool> count(int& patches, int& arcs, int& nodes) const;
   int n_blocks() const;
+  /// Every patch (wall faces joined across non-arc edges) is a rectangle; returns the first
+  /// offending face or -1.
+  int non_rectangular_patch() const;
   /// Greedy reduction; returns the number of removed patches.
   int reduce(const ReduceOptions& options);
 

@@ -301,6 +301,16 @@ Result<bool> Complex::count(int& patches, int& arcs, int& nodes) const {
   return true;
 }
 
+int Complex::non_rectangular_patch() const {
+  const TetMesh& m = pm_.mesh;
+  for (int f = 0; f < m.n_faces(); ++f) {
+    if (!wall_[f] || find_patch(f) != f) continue;
+    const int b = find_block(tet_block_[m.halfface_tet(2 * f)]);
+    if (!union_is_rectangle({f}, b, b, Transition::identity())) return f;
+  }
+  return -1;
+}
+
 int Complex::n_blocks() const {
   int n = 0;
   for (int b = 0; b < static_cast<int>(block_parent_.size()); ++b) n += find_block(b) == b;

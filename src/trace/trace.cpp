@@ -389,6 +389,15 @@ Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result, b
     if (!allow_self_adjacent && info.self_adjacent)
       return fail("block " + std::to_string(b) + " is self-adjacent", {info.tets[0]});
   }
+  // Patches as a builder derives them from the walls: every one a rectangle.
+  std::vector<std::int8_t> special(m.n_edges(), 0);
+  for (int e = 0; e < m.n_edges(); ++e)
+    if (pa.edges[e].singular) special[e] = pa.edges[e].quarter_turns;
+  const Complex cx(pm, ft, pm.wall_face, special, bl);
+  int patches = 0, arcs = 0, nodes = 0;
+  if (auto r = cx.count(patches, arcs, nodes); !r) return fail(r.error().message);
+  if (const int f = cx.non_rectangular_patch(); f >= 0)
+    return fail("the patch of wall face " + std::to_string(f) + " is not a rectangle", {f});
   if (static_cast<int>(result.block.size()) != m.n_tets()) return fail("block map has the wrong size");
   std::vector<int> to_ours(bl.blocks.size(), -1);
   std::vector<int> to_flood(bl.blocks.size() + 1, -1);
