@@ -73,7 +73,8 @@ Transition Complex::root_frame(int t) const {
   return blocks_.to_block(t).then(block_to_root_[tet_block_[t]]);
 }
 
-// `from` and `to` are the block roots on the two sides of patch `root`.
+// `from` and `to` are the block roots on the two sides of patch `root`; the face used decides
+// which tet is on which side.
 Transition Complex::frame_across(int root, int from, int to) const {
   const TetMesh& m = pm_.mesh;
   const int f = patch_faces_[root][0];

@@ -32,8 +32,7 @@ Rational orient2(const Vec3Q& p, const Vec3Q& q, const Vec3Q& r, int i, int j) {
 }  // namespace
 
 Result<bool> Tracer::spawn_feature_vertex(int v, const std::vector<int>& tets_at_v) {
-  (void)tets_at_v;
-  // Find a current tet at v (the mesh may have changed since the list was made).
+  // Find a current tet at v (the input tets at v may have been split since the list was made).
   auto find_tet = [&]() {
     for (int t0 : tets_at_v) {
       std::vector<int> kids;
