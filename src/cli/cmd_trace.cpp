@@ -78,6 +78,7 @@ int run_trace(const TraceCliOptions& o) {
   j["before_reduction"] = counts_json(st.before_reduction);
   j["after_reduction"] = counts_json(st.after_reduction);
   j["removed_patches"] = st.removed_patches;
+  j["removable_left"] = st.removable_left;
   j["fronts"] = st.motorcycles;
   j["edge_splits"] = st.edge_splits;
   j["face_splits"] = st.face_splits;

@@ -100,6 +100,8 @@ class Complex {
   /// Every patch (wall faces joined across non-arc edges) is a rectangle; returns the first
   /// offending face or -1.
   int non_rectangular_patch() const;
+  /// Patches that reduce() could still remove (0 after reduce()).
+  int count_removable(const ReduceOptions& options);
   /// Greedy reduction; returns the number of removed patches.
   int reduce(const ReduceOptions& options);
 

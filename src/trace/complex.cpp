@@ -459,6 +459,13 @@ void Complex::remove(int root) {
   }
 }
 
+int Complex::count_removable(const ReduceOptions& options) {
+  int n = 0;
+  for (int f = 0; f < pm_.mesh.n_faces(); ++f)
+    if (wall_[f] && find_patch(f) == f && removable(f, options)) ++n;
+  return n;
+}
+
 int Complex::reduce(const ReduceOptions& options) {
   const TetMesh& m = pm_.mesh;
   int removed = 0;

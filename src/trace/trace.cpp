@@ -271,6 +271,7 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
     ro.keep_singular_walls = options.keep_singular_walls;
     ro.avoid_self_adjacency = options.split_self_adjacent;
     st.removed_patches = cx.reduce(ro);
+    st.removable_left = cx.count_removable(ro);
   }
   {
     auto& c = st.after_reduction;

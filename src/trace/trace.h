@@ -57,6 +57,7 @@ struct TraceStats {
   int toroidal_found = 0, self_adjacent_found = 0;  // blocks found (over all splitting rounds)
   int torus_splits = 0, self_adjacent_splits = 0;   // seeds spawned to split them
   int removed_patches = 0;
+  int removable_left = 0;   // patches the reduction could still remove (always 0 after it ran)
   double seconds_spawn = 0, seconds_trace = 0, seconds_blocks = 0, seconds_split = 0,
          seconds_reduce = 0, seconds_output = 0;
 };

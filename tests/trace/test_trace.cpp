@@ -32,7 +32,8 @@ int g_pierced_checked = 0;
 // its axis half-planes: q wall faces at an interior edge of q quarter turns, q - 1 interior wall
 // faces at a boundary edge of q >= 3 quarter turns, none at a convex crease. A wall never passes
 // a singular edge in its plane; it can only meet it orthogonally at a vertex.
-void check_singular_invariants(const ParamMesh& input, const TraceResult& res, bool reduced) {
+void check_singular_invariants(const ParamMesh& input, const TraceResult& res, bool reduced,
+                               bool keep_singular) {
   const ParamAnalysis in = analyze(input);
   const ParamAnalysis out = analyze(res.mesh);
   std::map<int, Rational> len_in, len_out;
@@ -50,7 +51,7 @@ void check_singular_invariants(const ParamMesh& input, const TraceResult& res, b
     for (int f : m.edge_faces(e)) walls += res.mesh.wall_face[f] && !m.is_boundary_face(f);
     const int q = info.quarter_turns;
     const int expected = info.boundary ? (q >= 3 ? q - 1 : 0) : q;
-    if (reduced) {
+    if (reduced && !keep_singular) {
       EXPECT_LE(walls, expected) << "edge " << e;
     } else {
       EXPECT_EQ(walls, expected) << "walls at singular edge " << e << " (" << q << " quarter turns)";
@@ -102,7 +103,13 @@ TraceResult run(const ParamMesh& pm, TraceOptions o = {}) {
   if (!r.ok()) return {};
   auto ok = validate_trace(pm, *r, !o.split_self_adjacent);
   EXPECT_TRUE(ok.ok()) << (ok.ok() ? "" : ok.error().message);
-  check_singular_invariants(pm, *r, o.reduce);
+  check_singular_invariants(pm, *r, o.reduce, o.keep_singular_walls);
+  // mc.md §9.3 (31), (32): nothing removable is left, and the block count never grows.
+  EXPECT_EQ(r->stats.removable_left, 0);
+  EXPECT_LE(r->stats.after_reduction.blocks, r->stats.before_reduction.blocks);
+  if (!o.reduce) {
+    EXPECT_EQ(r->stats.after_reduction.blocks, r->stats.before_reduction.blocks);
+  }
   return std::move(r).value();
 }
 
@@ -394,6 +401,21 @@ TEST(TraceData, SmallSamplesTracedFromScratch) {
                 stored->blocks, r.stats.before_reduction.blocks, r.stats.after_reduction.blocks);
   }
   EXPECT_GT(g_pierced_checked, 0);  // s07c_notch has singular edges split by orthogonal walls
+}
+
+TEST(TraceData, EveryFlagCombinationGivesValidComplexes) {
+  HEXQUANT_REQUIRE_DATA();
+  auto pm = load_param_mesh(test::data_path("mc3d-samples/hex-me/s07c_notch_MC.hexex"));
+  ASSERT_TRUE(pm.ok());
+  for (int flags = 0; flags < 4; ++flags) {
+    TraceOptions o;
+    o.keep_singular_walls = (flags & 1) != 0;
+    o.split_self_adjacent = (flags & 2) != 0;
+    const TraceResult r = run(*pm, o);  // validated, singular walls kept exactly when asked
+    if (o.split_self_adjacent) {
+      EXPECT_EQ(r.stats.after_reduction.self_adjacent_blocks, 0);
+    }
+  }
 }
 
 // --- CLI ---------------------------------------------------------------------------------------
