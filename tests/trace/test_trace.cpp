@@ -365,6 +365,12 @@ TEST(TraceData, IntegerGridMapsNeedNoSplits) {
     EXPECT_EQ(r.stats.tets, r.stats.tets_in) << f;
     EXPECT_EQ(r.stats.edge_splits, 0) << f;
     EXPECT_GT(r.stats.before_reduction.blocks, 1) << f;
+    if (std::string(f) == "fancy_ring_q") {
+      // A ring without interior singularities: its blocks wrap around the hole (toroidal), and
+      // one cut per torus makes every block a cuboid.
+      EXPECT_GT(r.stats.toroidal_found, 0);
+      EXPECT_EQ(r.stats.torus_splits, r.stats.toroidal_found);
+    }
   }
 }
 
