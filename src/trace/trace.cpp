@@ -172,7 +172,7 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
   sw.reset();
   if (auto r = tracer.trace_all(); !r) return r.error();
   st.seconds_trace = sw.seconds();
-  log.verbose("trace: " + std::to_string(tracer.traced()) + " fronts, " +
+  log.info("trace: " + std::to_string(tracer.traced()) + " fronts, " +
               std::to_string(tracer.edge_splits()) + " edge splits, " +
               std::to_string(rm.n_alive_tets()) + " tets");
 
@@ -256,6 +256,9 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
     }
   }
 
+  log.info("trace: " + std::to_string(bl.blocks.size()) + " blocks (" + std::to_string(st.torus_splits) +
+           " torus and " + std::to_string(st.self_adjacent_splits) + " self-adjacency cuts)");
+
   // Counts before reduction, then the reduction.
   sw.reset();
   Complex cx(snap.pm, snap.transitions, snap.pm.wall_face, snap.special, bl);
@@ -272,6 +275,8 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
     ro.avoid_self_adjacency = options.split_self_adjacent;
     st.removed_patches = cx.reduce(ro);
     st.removable_left = cx.count_removable(ro);
+    log.info("trace: reduction removed " + std::to_string(st.removed_patches) + " patches, " +
+             std::to_string(cx.n_blocks()) + " blocks left");
   }
   {
     auto& c = st.after_reduction;
