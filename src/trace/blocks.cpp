@@ -187,10 +187,12 @@ void check_cuboid(const ParamMesh& pm, const std::vector<char>& wall, Blocks& bl
       const int axis = db >> 1;
       // Coordinate `axis` of the block frame is read from source axis T.rotation.axis(axis).
       const Rational& src = pm.param(t, (i + 1) % 4)[T.rotation.axis(axis)];
-      const Rational value = T.rotation.sign(axis) > 0 ? Rational(src + T.translation[axis])
-                                                       : Rational(T.translation[axis] - src);
       const Rational& want = (db & 1) ? info.lo[axis] : info.hi[axis];
-      if (value != want) {
+      const bool on_side = bl.identity_frame(t)
+                               ? src == want
+                               : (T.rotation.sign(axis) > 0 ? Rational(src + T.translation[axis])
+                                                            : Rational(T.translation[axis] - src)) == want;
+      if (!on_side) {
         info.problem = "wall face of tet " + std::to_string(t) + " inside the box";
         return;
       }
@@ -225,27 +227,38 @@ Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
         const int y = m.halfface_tet(h ^ 1);
         if (y < 0) continue;
         const bool step_id = tr.id[h >> 1] < 2;
-        // chart of y -> chart of x -> block frame
-        const bool cand_id = bl.identity_frame(x) && step_id;
-        Transition cand;
-        if (!cand_id) cand = step_id ? bl.to_block(x) : tr.of_halfface(h ^ 1).then(bl.to_block(x));
-        const bool cand_is_id = cand_id || cand.is_identity();
-        if (bl.block_of[y] < 0) {
-          bl.block_of[y] = b;
-          if (!cand_is_id) {
-            bl.frame_id[y] = static_cast<int>(bl.frames.size());
-            bl.frames.push_back(std::move(cand));
+        bool same = true;
+        Transition cand;  // chart of y -> chart of x -> block frame (unless step_id)
+        if (step_id) {
+          // y's frame is x's frame: share it (no copy).
+          if (bl.block_of[y] < 0) {
+            bl.block_of[y] = b;
+            bl.frame_id[y] = bl.frame_id[x];
+            queue.push_back(y);
+            continue;
           }
-          queue.push_back(y);
-        } else if (!info.toroidal) {
-          const bool same = cand_is_id ? bl.identity_frame(y) : (!bl.identity_frame(y) && cand == bl.to_block(y));
-          if (!same) {
-            info.toroidal = true;
-            const Transition h_loop = (cand_is_id ? Transition::identity() : cand).inverse().then(bl.to_block(y));
-            if (h_loop.rotation.is_identity()) {
-              for (int c = 0; c < 3 && info.torus_axis < 0; ++c)
-                if (sgn(h_loop.translation[c]) != 0) info.torus_axis = c;
+          same = bl.frame_id[y] == bl.frame_id[x] || bl.to_block(y) == bl.to_block(x);
+        } else {
+          cand = tr.of_halfface(h ^ 1).then(bl.to_block(x));
+          const bool cand_id = cand.is_identity();
+          if (bl.block_of[y] < 0) {
+            bl.block_of[y] = b;
+            if (!cand_id) {
+              bl.frame_id[y] = static_cast<int>(bl.frames.size());
+              bl.frames.push_back(std::move(cand));
             }
+            queue.push_back(y);
+            continue;
+          }
+          same = cand_id ? bl.identity_frame(y) : cand == bl.to_block(y);
+        }
+        if (!same && !info.toroidal) {
+          info.toroidal = true;
+          const Transition& cx = step_id ? bl.to_block(x) : cand;
+          const Transition h_loop = cx.inverse().then(bl.to_block(y));
+          if (h_loop.rotation.is_identity()) {
+            for (int c = 0; c < 3 && info.torus_axis < 0; ++c)
+              if (sgn(h_loop.translation[c]) != 0) info.torus_axis = c;
           }
         }
       }
