@@ -18,3 +18,7 @@ target_include_directories(bench_sanitize PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_sanitize PRIVATE hexquant::seamless hexquant_flags)
 target_compile_definitions(bench_sanitize PRIVATE
   HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# Motorcycle tracing (src/trace).
+add_executable(bench_trace bench_trace.cpp)
+target_link_libraries(bench_trace PRIVATE hexquant::trace hexquant_flags)
+target_compile_definitions(bench_trace PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

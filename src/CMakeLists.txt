@@ -8,6 +8,8 @@ hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
   DEPS hexquant::mesh hexquant::io)
 hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp generate/polycube.cpp
   generate/refine.cpp DEPS hexquant::param)
+hexquant_add_stage(trace SOURCES trace/refine_mesh.cpp trace/tracer.cpp trace/spawn.cpp
+  trace/blocks.cpp trace/complex.cpp trace/trace.cpp DEPS hexquant::param)
 hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp mc/build_patches.cpp
   mc/build_incidence.cpp mc/build_critical.cpp mc/queries.cpp mc/validate.cpp mc/validate_graph.cpp
   mc/vtk.cpp DEPS hexquant::param)
@@ -23,6 +25,8 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_generate.cpp cli/cmd_refine.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mc.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_extract.cpp cli/extract_report.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_sanitize.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
-  DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::mc hexquant::extract
+  DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
+  hexquant::extract
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -36,3 +36,4 @@ hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.
 hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp
   DEPS hexquant::seamless)
+hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp DEPS hexquant::trace)

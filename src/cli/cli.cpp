@@ -19,6 +19,7 @@ int run(int argc, char** argv) {
   register_mc(app, commands);
   register_extract(app, commands);
   register_sanitize(app, commands);
+  register_trace(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -49,5 +49,6 @@ void register_refine(CLI::App& app, Commands& commands);
 void register_mc(CLI::App& app, Commands& commands);
 void register_extract(CLI::App& app, Commands& commands);
 void register_sanitize(CLI::App& app, Commands& commands);
+void register_trace(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli
