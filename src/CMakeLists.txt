@@ -18,6 +18,9 @@ hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamles
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/igm_check.cpp extract/quality.cpp
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
   DEPS hexquant::param)
+hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
+  quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
+  quantize/quantize.cpp DEPS hexquant::mc PkgConfig::CBC)
 
 # The command-line interface: one cmd_<name>.cpp per command.
 set(HEXQUANT_CLI_SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp)
@@ -26,7 +29,8 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mc.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_extract.cpp cli/extract_report.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_sanitize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_quantize.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
-  hexquant::extract
+  hexquant::extract hexquant::quantize
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -20,6 +20,7 @@ int run(int argc, char** argv) {
   register_extract(app, commands);
   register_sanitize(app, commands);
   register_trace(app, commands);
+  register_quantize(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
