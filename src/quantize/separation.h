@@ -28,6 +28,8 @@ std::vector<LazyRow> find_separation_violations(const McIndex& index, const Enti
 
 /// A closed halfarc path with the directions of its arcs in one chart transported along it.
 struct GeneratorCycle {
+  std::vector<HalfArcId> halfarcs;
+  bool volume = false;  // a cycle of the volume (type iv), not of a boundary region
   std::vector<int> arcs;
   std::vector<Dir> dirs;  // direction of each traversal in the cycle's start chart
   std::string what;

@@ -161,6 +161,7 @@ bool transport(const McIndex& ix, const std::vector<HalfArcId>& cycle, Generator
     rot = reach[found];
     const BlockArc& ba = mc.block(block).arcs[found_k];
     const Dir local = ha.side() == 0 ? ba.dir : negate_dir(ba.dir);
+    out.halfarcs.push_back(ha);
     out.arcs.push_back(ha.arc().idx);
     out.dirs.push_back(rotate_dir(rot, local));
     node = halfarc_to(mc, ha);
@@ -181,6 +182,7 @@ std::vector<GeneratorCycle> generator_cycles(const McIndex& ix, const EntityInde
   for (const auto& cycle : homology_generators(mc, all_arcs, all_patches)) {
     GeneratorCycle g;
     g.what = "volume cycle " + std::to_string(count++);
+    g.volume = true;
     if (transport(ix, cycle, g)) out.push_back(std::move(g));
   }
   // Boundary regions that are not disks (type iii).
