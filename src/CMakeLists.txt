@@ -20,7 +20,7 @@ hexquant_add_stage(extract SOURCES extract/extract.cpp extract/igm_check.cpp ext
   DEPS hexquant::param)
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
-  quantize/quantize.cpp DEPS hexquant::mc PkgConfig::CBC)
+  quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
 
 # The command-line interface: one cmd_<name>.cpp per command.
 set(HEXQUANT_CLI_SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp)

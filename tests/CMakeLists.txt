@@ -37,4 +37,5 @@ hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp
   DEPS hexquant::seamless)
 hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp DEPS hexquant::trace)
-hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp DEPS hexquant::quantize)
+hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/test_quantize.cpp
+  DEPS hexquant::quantize hexquant::generate)

@@ -19,6 +19,7 @@ struct QuantizeCliOptions {
   std::string range = "integer";
   double time_limit = 300;
   std::string constraints;
+  bool no_lazy = false;
 };
 
 int run_quantize(const QuantizeCliOptions& o) {
@@ -28,10 +29,10 @@ int run_quantize(const QuantizeCliOptions& o) {
   if (!pm) return report_error(pm.error(), o.common);
   const ParamAnalysis pa = analyze(*pm);
   if (!pm->has_walls) {
-    return report_error(make_error(ErrorCode::InvalidInput,
-                                   o.input + ": the file has no wall section; motorcycle "
-                                             "tracing is needed to build the complex"),
-                        o.common);
+    return report_error(
+        make_error(ErrorCode::InvalidInput, o.input + ": the file has no wall section; motorcycle "
+                                                      "tracing is needed to build the complex"),
+        o.common);
   }
   McOptions mo;
   mo.logger = log;
@@ -44,6 +45,7 @@ int run_quantize(const QuantizeCliOptions& o) {
              : o.range == "nonnegative" ? ArcRange::NonNegative
                                         : ArcRange::Integer;
   qo.time_limit = o.time_limit;
+  qo.lazy_constraints = !o.no_lazy;
   qo.logger = log;
   auto q = quantize(*mc, qo);
   if (!q) return report_error(q.error(), o.common);
@@ -90,8 +92,9 @@ int run_quantize(const QuantizeCliOptions& o) {
 void register_quantize(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<QuantizeCliOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "quantize", "Quantize the motorcycle complex: integer arc lengths minimizing (9) subject to "
-                  "consistency and validity (paper Sec. 5, Algorithm 1)");
+      "quantize",
+      "Quantize the motorcycle complex: integer arc lengths minimizing (9) subject to "
+      "consistency and validity (paper Sec. 5, Algorithm 1)");
   cmd->add_option("FILE", o->input, "Input .hexex file")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--walls-from-input", o->walls_from_input,
                 "Build the motorcycle complex from the wall section of the input file");
@@ -104,6 +107,10 @@ void register_quantize(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"positive", "nonnegative", "integer"}));
   cmd->add_option("--time-limit", o->time_limit, "Seconds for all IQP solves")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-lazy-constraints", o->no_lazy,
+                "Ablation: only consistency (7), non-negative blocks (8) and link non-collapse "
+                "(10), no separation or topology constraints (the result may be invalid; the "
+                "independent check reports it)");
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_quantize(*o); }});
 }

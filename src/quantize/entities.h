@@ -23,8 +23,8 @@ struct Entity {
 
 struct EntityIndex {
   std::vector<Entity> entities;
-  std::vector<int> arc_link;      // per arc: entity index of the link containing it, or -1
-  std::vector<int> patch_region;  // per patch: entity index of the region containing it, or -1
+  std::vector<int> arc_link;       // per arc: entity index of the link containing it, or -1
+  std::vector<int> patch_region;   // per patch: entity index of the region containing it, or -1
   std::vector<char> node_on_link;  // per node: lies on some link
   std::vector<std::vector<int>> node_entities;  // per node: entities containing it
 };

@@ -22,7 +22,9 @@ struct Secant {
   std::int64_t k;
 };
 
-double phi(double x, double t) { return (x - t) * (x - t); }
+double phi(double x, double t) {
+  return (x - t) * (x - t);
+}
 
 const double kInf = COIN_DBL_MAX;
 
@@ -36,7 +38,8 @@ double as_bound(std::int64_t b) {
 
 double iqp_objective(const IntegerProgram& p, const std::vector<std::int64_t>& x) {
   double f = 0;
-  for (int a = 0; a < p.n_vars(); ++a) f += p.weight[a] * phi(static_cast<double>(x[a]), p.target[a]);
+  for (int a = 0; a < p.n_vars(); ++a)
+    f += p.weight[a] * phi(static_cast<double>(x[a]), p.target[a]);
   return f;
 }
 
@@ -135,7 +138,8 @@ IqpResult solve_iqp(const IntegerProgram& p, const IqpOptions& options) {
         double z = 0;
         for (std::int64_t k : secants[a]) {
           const double kd = static_cast<double>(k);
-          z = std::max(z, (2 * kd + 1 - 2 * p.target[a]) * x + p.target[a] * p.target[a] - kd * (kd + 1));
+          z = std::max(
+              z, (2 * kd + 1 - 2 * p.target[a]) * x + p.target[a] * p.target[a] - kd * (kd + 1));
         }
         sol[a] = x;
         sol[n + a] = z;
@@ -146,10 +150,11 @@ IqpResult solve_iqp(const IntegerProgram& p, const IqpOptions& options) {
     const double remaining = std::max(0.5, options.time_limit - clock.seconds());
     const std::string sec = std::to_string(remaining);
     const std::string ratio = std::to_string(options.relative_gap);
-    const char* argv[] = {"hexquant", "-log", "0", "-sec", sec.c_str(), "-ratio", ratio.c_str(),
-                          "-solve", "-quit"};
-    CbcMain1(static_cast<int>(sizeof(argv) / sizeof(argv[0])), argv, model,
-             [](CbcModel*, int) { return 0; }, data);
+    const char* argv[] = {"hexquant", "-log",        "0",      "-sec", sec.c_str(),
+                          "-ratio",   ratio.c_str(), "-solve", "-quit"};
+    CbcMain1(
+        static_cast<int>(sizeof(argv) / sizeof(argv[0])), argv, model,
+        [](CbcModel*, int) { return 0; }, data);
     ++result.milp_solves;
     result.secant_rows = n_secants;
 
@@ -190,7 +195,8 @@ IqpResult solve_iqp(const IntegerProgram& p, const IqpOptions& options) {
                                      std::max(1.0, std::fabs(result.objective))
                                : 0;
   if (result.feasible && result.status.empty())
-    result.status = result.optimal ? "optimal" : (result.time_limit_hit ? "time limit" : "feasible");
+    result.status =
+        result.optimal ? "optimal" : (result.time_limit_hit ? "time limit" : "feasible");
   result.seconds = clock.seconds();
   return result;
 }

@@ -4,9 +4,9 @@
 //             lo_a <= x_a <= hi_a,  x integer,
 // solved exactly with CoinOR CBC. The quadratic is replaced by its piecewise-linear interpolation
 // at the integers (an epigraph of secants z_a >= phi_a(k) + (phi_a(k+1) - phi_a(k)) (x_a - k)),
-// which coincides with phi_a at every integer, so the MILP optimum is the IQP optimum (isp.md §6.2).
-// Secants are added lazily: an initial window around each target, then, after every MILP solve,
-// the two secants around every x_a whose epigraph value z_a is below phi_a(x_a).
+// which coincides with phi_a at every integer, so the MILP optimum is the IQP optimum (isp.md
+// §6.2). Secants are added lazily: an initial window around each target, then, after every MILP
+// solve, the two secants around every x_a whose epigraph value z_a is below phi_a(x_a).
 #pragma once
 
 #include <cstdint>
@@ -25,28 +25,28 @@ struct Row {
 
 struct IntegerProgram {
   static constexpr std::int64_t kUnbounded = std::numeric_limits<std::int64_t>::max();
-  std::vector<double> target;  // t_a
-  std::vector<double> weight;  // w_a > 0
+  std::vector<double> target;              // t_a
+  std::vector<double> weight;              // w_a > 0
   std::vector<std::int64_t> lower, upper;  // -kUnbounded / kUnbounded for none
   std::vector<Row> rows;
   int n_vars() const { return static_cast<int>(target.size()); }
 };
 
 struct IqpOptions {
-  double time_limit = 60;        // seconds for one call (all MILP solves together)
-  double relative_gap = 0;       // 0: prove optimality
+  double time_limit = 60;           // seconds for one call (all MILP solves together)
+  double relative_gap = 0;          // 0: prove optimality
   std::vector<std::int64_t> start;  // optional warm start (may violate new rows)
-  int window = 2;                // initial secants cover [floor(t) - window, ceil(t) + window]
+  int window = 2;                   // initial secants cover [floor(t) - window, ceil(t) + window]
 };
 
 struct IqpResult {
   bool feasible = false;
-  bool optimal = false;       // proven optimal (within relative_gap)
+  bool optimal = false;  // proven optimal (within relative_gap)
   bool time_limit_hit = false;
   std::vector<std::int64_t> x;
-  double objective = 0;       // exact value of sum w (x - t)^2 at x
-  double bound = 0;           // best lower bound proven by the solver
-  double gap = 0;             // (objective - bound) / max(1, |objective|)
+  double objective = 0;  // exact value of sum w (x - t)^2 at x
+  double bound = 0;      // best lower bound proven by the solver
+  double gap = 0;        // (objective - bound) / max(1, |objective|)
   int milp_solves = 0;
   int secant_rows = 0;
   double seconds = 0;

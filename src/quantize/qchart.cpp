@@ -38,7 +38,9 @@ bool IBox::contains(const IBox& o) const {
   return true;
 }
 
-IBox IBox::rotated(Rotation r) const { return span(rotate(r, lo), rotate(r, hi)); }
+IBox IBox::rotated(Rotation r) const {
+  return span(rotate(r, lo), rotate(r, hi));
+}
 
 bool PositionIndex::Less::operator()(const Vec3Q& a, const Vec3Q& b) const {
   for (int i = 0; i < 3; ++i) {
@@ -51,7 +53,8 @@ bool PositionIndex::Less::operator()(const Vec3Q& a, const Vec3Q& b) const {
 PositionIndex::PositionIndex(const MotorcycleComplex& mc) : per_block_(mc.n_blocks()) {
   for (int b = 0; b < mc.n_blocks(); ++b) {
     const auto& nodes = mc.blocks[b].nodes;
-    for (int i = 0; i < static_cast<int>(nodes.size()); ++i) per_block_[b].emplace(nodes[i].position, i);
+    for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
+      per_block_[b].emplace(nodes[i].position, i);
   }
 }
 
@@ -187,8 +190,9 @@ IBox patch_qbox(const MotorcycleComplex& mc, const PositionIndex& index, const Q
       box = IBox::point(x);
       first = false;
     } else {
-      box = IBox::span(IVec{std::min(box.lo[0], x[0]), std::min(box.lo[1], x[1]), std::min(box.lo[2], x[2])},
-                       IVec{std::max(box.hi[0], x[0]), std::max(box.hi[1], x[1]), std::max(box.hi[2], x[2])});
+      box = IBox::span(
+          IVec{std::min(box.lo[0], x[0]), std::min(box.lo[1], x[1]), std::min(box.lo[2], x[2])},
+          IVec{std::max(box.hi[0], x[0]), std::max(box.hi[1], x[1]), std::max(box.hi[2], x[2])});
     }
   }
   return box;
@@ -207,8 +211,8 @@ QTransition patch_qtransition(const MotorcycleComplex& mc, const PositionIndex& 
   const int o0 = index.find(b, lo);
   const int o1 = index.find(other, tr.apply(lo));
   if (o0 < 0 || o1 < 0) return t;
-  t.translation = q.blocks[other.idx].node_position[o1] -
-                  rotate(t.rotation, q.blocks[b.idx].node_position[o0]);
+  t.translation =
+      q.blocks[other.idx].node_position[o1] - rotate(t.rotation, q.blocks[b.idx].node_position[o0]);
   return t;
 }
 

@@ -15,8 +15,12 @@
 namespace hexquant::quantize_detail {
 
 using IVec = std::array<std::int64_t, 3>;
-inline IVec operator+(const IVec& a, const IVec& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-inline IVec operator-(const IVec& a, const IVec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline IVec operator+(const IVec& a, const IVec& b) {
+  return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+}
+inline IVec operator-(const IVec& a, const IVec& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
 inline IVec scaled_dir(Dir d, std::int64_t len) {
   IVec v{0, 0, 0};
   v[dir_axis(d)] = dir_sign(d) * len;
@@ -44,10 +48,10 @@ struct IBox {
 
 /// Integer map of the q-chart of one block.
 struct BlockQChart {
-  IVec extent{0, 0, 0};                // sum of the lengths along each axis (block edges 0, 4, 8)
-  std::vector<IVec> node_position;     // per Block::nodes occurrence
-  std::vector<IVec> arc_from;          // per Block::arcs occurrence: q-position of its `from` node
-  bool consistent = true;              // every path gave the same position
+  IVec extent{0, 0, 0};             // sum of the lengths along each axis (block edges 0, 4, 8)
+  std::vector<IVec> node_position;  // per Block::nodes occurrence
+  std::vector<IVec> arc_from;       // per Block::arcs occurrence: q-position of its `from` node
+  bool consistent = true;           // every path gave the same position
 };
 
 /// Exact lookup of a node occurrence of a block by its input position in the block chart.

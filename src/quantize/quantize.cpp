@@ -16,9 +16,12 @@ using namespace quantize_detail;
 
 const char* to_string(ArcRange r) {
   switch (r) {
-    case ArcRange::Positive: return "positive";
-    case ArcRange::NonNegative: return "nonnegative";
-    case ArcRange::Integer: return "integer";
+    case ArcRange::Positive:
+      return "positive";
+    case ArcRange::NonNegative:
+      return "nonnegative";
+    case ArcRange::Integer:
+      return "integer";
   }
   return "?";
 }
@@ -93,9 +96,9 @@ Result<Quantization> quantize(const MotorcycleComplex& mc, const QuantizeOptions
   for (int pi = 0; pi < mc.n_patches(); ++pi) {
     const auto sides = halfpatch_sides(mc, HalfPatchId(PatchId(pi), 0));
     if (sides.size() != 4) {
-      return make_error(ErrorCode::InvalidInput,
-                        "quantize: patch " + std::to_string(pi) + " has " +
-                            std::to_string(sides.size()) + " sides, not 4 (invalid complex)");
+      return make_error(ErrorCode::InvalidInput, "quantize: patch " + std::to_string(pi) + " has " +
+                                                     std::to_string(sides.size()) +
+                                                     " sides, not 4 (invalid complex)");
     }
     for (int i = 0; i < 2; ++i) {
       std::vector<int> vars, coeffs;
@@ -142,9 +145,8 @@ Result<Quantization> quantize(const MotorcycleComplex& mc, const QuantizeOptions
   const std::vector<GeneratorCycle> cycles = generator_cycles(ix, ent);
   out.seconds_setup = total.seconds();
   log.info("quantize: " + std::to_string(n) + " arcs, " + std::to_string(p.rows.size()) +
-           " initial constraints, " + std::to_string(ent.entities.size()) +
-           " critical entities, " + std::to_string(cycles.size()) + " generator cycles, s = " +
-           std::to_string(out.scale));
+           " initial constraints, " + std::to_string(ent.entities.size()) + " critical entities, " +
+           std::to_string(cycles.size()) + " generator cycles, s = " + std::to_string(out.scale));
 
   IqpOptions solve_options;
   IqpResult best;
@@ -163,12 +165,14 @@ Result<Quantization> quantize(const MotorcycleComplex& mc, const QuantizeOptions
     sw.reset();
     const QCharts q = build_qcharts(mc, ix.positions, r.x);
     if (!q.consistent) {
-      return make_error(ErrorCode::StageFailed, "quantize: q-charts of a consistent solution are "
-                                                "not path independent (invalid complex)");
+      return make_error(ErrorCode::StageFailed,
+                        "quantize: q-charts of a consistent solution are "
+                        "not path independent (invalid complex)");
     }
-    std::vector<LazyRow> rows = find_separation_violations(ix, ent, q, r.x);
+    std::vector<LazyRow> rows;
+    if (options.lazy_constraints) rows = find_separation_violations(ix, ent, q, r.x);
     int* counter = &out.constraints.separation;
-    if (rows.empty()) {
+    if (rows.empty() && options.lazy_constraints) {
       rows = find_topology_violations(mc, cycles, r.x);
       counter = &out.constraints.topology;
     }
@@ -184,9 +188,9 @@ Result<Quantization> quantize(const MotorcycleComplex& mc, const QuantizeOptions
       ++*counter;
     }
     if (iter + 1 == options.max_iterations || total.seconds() > options.time_limit) {
-      return make_error(ErrorCode::StageFailed,
-                        "quantize: no valid quantization within " +
-                            std::to_string(out.iterations) + " iterations / the time limit");
+      return make_error(ErrorCode::StageFailed, "quantize: no valid quantization within " +
+                                                    std::to_string(out.iterations) +
+                                                    " iterations / the time limit");
     }
   }
   out.length = best.x;

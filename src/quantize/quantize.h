@@ -29,29 +29,32 @@ struct QuantizeOptions {
   /// If > 0, s = cbrt(target_hexes / parametric volume).
   double target_hexes = 0;
   ArcRange range = ArcRange::Integer;
-  double time_limit = 300;   // seconds for all solves together
+  double time_limit = 300;  // seconds for all solves together
+  /// Lazy constraints of types (ii)-(iv). Switching them off leaves only (7), (8), (10): an
+  /// ablation that shows what the validity constraints prevent (results may be invalid).
+  bool lazy_constraints = true;
   int max_iterations = 200;  // lazy-constraint rounds
   Logger logger;
 };
 
 /// Constraint counts by family.
 struct QuantizeConstraintCounts {
-  int consistency = 0;     // (7), two per patch
-  int block_extent = 0;    // (8)
-  int link = 0;            // (10), type (i)
-  int separation = 0;      // (11), type (ii), added lazily
-  int topology = 0;        // (12), types (iii) and (iv)
+  int consistency = 0;   // (7), two per patch
+  int block_extent = 0;  // (8)
+  int link = 0;          // (10), type (i)
+  int separation = 0;    // (11), type (ii), added lazily
+  int topology = 0;      // (12), types (iii) and (iv)
 };
 
 struct Quantization {
   std::vector<std::int64_t> length;  // per arc
   double scale = 1;
   ArcRange range = ArcRange::Integer;
-  std::int64_t hexes = 0;            // quantized parametric volume
-  double objective = 0;              // sum (l_a - s ||phi(a)||)^2
-  bool optimal = false;              // proven optimal IQP solution (within the time limit)
-  double gap = 0;                    // relative optimality gap when not proven optimal
-  int iterations = 0;                // solves of the IQP
+  std::int64_t hexes = 0;  // quantized parametric volume
+  double objective = 0;    // sum (l_a - s ||phi(a)||)^2
+  bool optimal = false;    // proven optimal IQP solution (within the time limit)
+  double gap = 0;          // relative optimality gap when not proven optimal
+  int iterations = 0;      // solves of the IQP
   QuantizeConstraintCounts constraints;
   int zero_arcs = 0, negative_arcs = 0;
   std::string solver_status;
@@ -65,8 +68,8 @@ Result<Quantization> quantize(const MotorcycleComplex& mc, const QuantizeOptions
 
 /// Verdict of the independent validity check (Sec. 5.3, conditions i-iv).
 struct QuantizationCheck {
-  bool consistent = false;  // (7) and (8) hold
-  bool valid = false;       // consistent and no critical entity collapses or merges
+  bool consistent = false;              // (7) and (8) hold
+  bool valid = false;                   // consistent and no critical entity collapses or merges
   std::vector<std::string> violations;  // one line each, naming the entities
 };
 /// Decides whether `length` is a consistent and valid quantization of mc. Simple rather than fast:
@@ -80,8 +83,7 @@ std::int64_t quantized_hexes(const MotorcycleComplex& mc, const std::vector<std:
 
 /// Sec. 6.1: spanning tree over the critical entities plus generator cycles, as constraints (13)
 /// on the vertices of the tet mesh the MC was built on.
-Result<PathConstraintSet> extract_path_constraints(const MotorcycleComplex& mc,
-                                                   const ParamMesh& pm, const ParamAnalysis& pa,
-                                                   const Quantization& q);
+Result<PathConstraintSet> extract_path_constraints(const MotorcycleComplex& mc, const ParamMesh& pm,
+                                                   const ParamAnalysis& pa, const Quantization& q);
 
 }  // namespace hexquant

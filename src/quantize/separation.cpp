@@ -24,10 +24,10 @@ struct State {
   Rotation rot;
   IVec delta{0, 0, 0};
   double dist = 0;
-  int pred = -1;       // previous state
-  int arc = -1;        // arc walked from pred (-1: sector move or root)
-  Dir dir = kNoDir;    // its direction in the start chart
-  bool free = false;   // arc of c itself
+  int pred = -1;      // previous state
+  int arc = -1;       // arc walked from pred (-1: sector move or root)
+  Dir dir = kNoDir;   // its direction in the start chart
+  bool free = false;  // arc of c itself
 };
 
 struct StartBox {
@@ -64,7 +64,9 @@ class Forest {
       if (ent_.entities[e].kind == Entity::Kind::Link) return true;
     return false;
   }
-  BlockId block_of(const State& s) const { return mc_.node(NodeId(s.node)).sectors[s.sector].block; }
+  BlockId block_of(const State& s) const {
+    return mc_.node(NodeId(s.node)).sectors[s.sector].block;
+  }
   int occurrence(const State& s) const { return ix_.sector_occurrence[s.node][s.sector]; }
   // Block-chart q-coordinates -> start chart, for the block of s.
   IBox to_start(const State& s, const IBox& b) const {
@@ -91,6 +93,7 @@ class Forest {
   std::vector<int> settle_node(int state, bool restrict_r0);
   void collect_start();
   bool check_conflicts(int state, LazyRow& row) const;
+  std::vector<IBox> shared_boxes(int other) const;
   bool make_row(int state, int other_entity, int other_axis_mask, LazyRow& row) const;
 
   const McIndex& ix_;
@@ -104,6 +107,7 @@ class Forest {
   std::vector<State> roots_;
   std::vector<State> states_;
   std::vector<int> root_states_;
+  std::map<int, IVec> root_delta_;  // q-position of every node of c in the start chart
   std::vector<StartBox> start_boxes_;
   IBox hull_;
 };
@@ -135,7 +139,8 @@ void Forest::for_sector_moves(const State& s, F&& f) const {
       bool around = false;
       for (const auto& loop : mc_.patch(l.halfpatch.patch()).loops)
         for (HalfArcId ha : loop)
-          around = around || std::find(link_arcs.begin(), link_arcs.end(), ha.arc().idx) != link_arcs.end();
+          around = around ||
+                   std::find(link_arcs.begin(), link_arcs.end(), ha.arc().idx) != link_arcs.end();
       if (around) continue;
     }
     f(other, rot);
@@ -200,6 +205,7 @@ void Forest::collect_start() {
     for (int ti : settle_node(si, false)) {
       root_states_.push_back(ti);
       const State s = states_[ti];
+      root_delta_.emplace(s.node, s.delta);
       for_arc_moves(s, [&](int arc, Dir dir, int node, int sector) {
         if (!own_arcs_.count(arc) || dir == negate_dir(d_)) return;
         State n = s;
@@ -258,7 +264,8 @@ bool Forest::make_row(int state, int other_entity, int other_axis_mask, LazyRow&
   }
   // Dominant orientation per axis by exact input length (Fig. 10); ties choose +.
   Rational plus[3], minus[3];
-  for (auto [a, dir] : dir_of_arc) (dir_sign(dir) > 0 ? plus : minus)[dir_axis(dir)] += mc_.arc(ArcId(a)).length;
+  for (auto [a, dir] : dir_of_arc)
+    (dir_sign(dir) > 0 ? plus : minus)[dir_axis(dir)] += mc_.arc(ArcId(a)).length;
   bool separated_in_input = false;
   for (int k = 0; k < 3; ++k) separated_in_input |= ((perp >> k) & 1) && plus[k] != minus[k];
   if (!separated_in_input) return false;  // the entities touch in the input map: D1 u D2
@@ -272,7 +279,40 @@ bool Forest::make_row(int state, int other_entity, int other_axis_mask, LazyRow&
   }
   row.what = ent_.entities[c_].name + " / " + ent_.entities[other_entity].name + " along " +
              std::to_string(dir_of_arc.size()) + " arcs";
+  if (std::getenv("HEXQUANT_DEBUG_ROWS")) {
+    row.what += " [d " + std::string(dir_name(d_)) + "; path";
+    for (int s = state; s >= 0; s = states_[s].pred) {
+      const State& st = states_[s];
+      if (st.arc < 0) continue;
+      row.what += " a" + std::to_string(st.arc) + (st.free ? "f" : "") + dir_name(st.dir) + "=" +
+                  std::to_string(len_[st.arc]) + "(n" + std::to_string(st.node) + ")";
+    }
+    row.what += "; at node " + std::to_string(states_[state].node) + "]";
+  }
   return true;
+}
+
+// Where c and c' meet in the complex (shared nodes, arcs of c lying on c'), in the start chart: a
+// contact inside these is an incidence of the complex, not a collapse (paper Sec. 5.3.2, D1 u D2).
+std::vector<IBox> Forest::shared_boxes(int other) const {
+  std::vector<IBox> out;
+  for (const auto& [node, delta] : root_delta_) {
+    const auto& es = ent_.node_entities[node];
+    if (std::find(es.begin(), es.end(), other) != es.end()) out.push_back(IBox::point(delta));
+  }
+  const Entity& o = ent_.entities[other];
+  for (int a : own_arcs_) {
+    bool on_other = ent_.arc_link[a] == other;
+    if (o.kind == Entity::Kind::Region)
+      for (PatchId p : mc_.arc(ArcId(a)).patches)
+        on_other = on_other || ent_.patch_region[p.idx] == other;
+    if (!on_other) continue;
+    const auto f = root_delta_.find(mc_.arc(ArcId(a)).from.idx);
+    const auto t = root_delta_.find(mc_.arc(ArcId(a)).to.idx);
+    if (f != root_delta_.end() && t != root_delta_.end())
+      out.push_back(IBox::span(f->second, t->second));
+  }
+  return out;
 }
 
 bool Forest::check_conflicts(int si, LazyRow& row) const {
@@ -281,10 +321,22 @@ bool Forest::check_conflicts(int si, LazyRow& row) const {
   const Block& blk = mc_.block(b);
   const int o = occurrence(s);
   if (o < 0) return false;
-  auto meets_c = [&](const IBox& box) {
+  // A contact of c' with I(c) outside the places where c and c' meet in the complex.
+  auto meets_c = [&](const IBox& box, int other) {
     if (!box.intersects(hull_)) return false;
-    for (const StartBox& sb : start_boxes_)
-      if (sb.box.intersects(box)) return true;
+    std::vector<IBox> shared;
+    bool have_shared = false;
+    for (const StartBox& sb : start_boxes_) {
+      if (!sb.box.intersects(box)) continue;
+      if (!have_shared) {
+        shared = shared_boxes(other);
+        have_shared = true;
+      }
+      const IBox s = sb.box.intersection(box);
+      bool explained = false;
+      for (const IBox& sh : shared) explained = explained || sh.contains(s);
+      if (!explained) return true;
+    }
     return false;
   };
   // Arcs of other links at this node, not parallel to d.
@@ -295,7 +347,7 @@ bool Forest::check_conflicts(int si, LazyRow& row) const {
     const Dir dir = rotate_dir(s.rot, end == 0 ? ba.dir : negate_dir(ba.dir));
     if (dir_axis(dir) == dir_axis(d_)) continue;
     const IBox box = IBox::span(s.delta, s.delta + scaled_dir(dir, len_[ba.arc.idx]));
-    if (meets_c(box) && make_row(si, e, 1 << dir_axis(dir), row)) return true;
+    if (meets_c(box, e) && make_row(si, e, 1 << dir_axis(dir), row)) return true;
   }
   // Patches of other regions through this node whose normal is parallel to d.
   const IVec here = q_.blocks[b.idx].node_position[o];
@@ -306,7 +358,8 @@ bool Forest::check_conflicts(int si, LazyRow& row) const {
       if (e < 0 || e == c_) continue;
       const IBox pb = patch_qbox(mc_, ix_.positions, q_, hp);
       if (!pb.intersects(IBox::point(here))) continue;
-      if (meets_c(to_start(s, pb)) && make_row(si, e, 7 & ~(1 << dir_axis(d_)), row)) return true;
+      if (meets_c(to_start(s, pb), e) && make_row(si, e, 7 & ~(1 << dir_axis(d_)), row))
+        return true;
     }
   }
   return false;
@@ -362,7 +415,12 @@ bool Forest::run(LazyRow& row) {
     const std::vector<int> sector_states = settle_node(it.state, true);
     if (std::getenv("HEXQUANT_DEBUG_FOREST")) {
       const State& st = states_[it.state];
-      std::fprintf(stderr, "  FOREST c=%d d=%s settle node %d arc %d dir %s delta (%ld,%ld,%ld) sectors %zu terminal %d\n", c_, dir_name(d_), node, st.arc, st.dir >= 0 ? dir_name(st.dir) : "-", (long)st.delta[0], (long)st.delta[1], (long)st.delta[2], sector_states.size(), (int)terminal(node));
+      std::fprintf(stderr,
+                   "  FOREST c=%d d=%s settle node %d arc %d dir %s delta (%ld,%ld,%ld) sectors "
+                   "%zu terminal %d\n",
+                   c_, dir_name(d_), node, st.arc, st.dir >= 0 ? dir_name(st.dir) : "-",
+                   (long)st.delta[0], (long)st.delta[1], (long)st.delta[2], sector_states.size(),
+                   (int)terminal(node));
     }
     for (int ti : sector_states)
       if (check_conflicts(ti, row)) return true;
@@ -449,9 +507,12 @@ std::vector<LazyRow> find_separation_violations(const McIndex& index, const Enti
     const Entity& e = entities.entities[c];
     if (e.kind == Entity::Kind::Link && e.halfarcs.empty()) continue;
     if (e.kind == Entity::Kind::Region && e.patches.empty()) continue;
-    const auto starts = e.kind == Entity::Kind::Link ? link_starts(index, e) : region_starts(index, e);
+    const auto starts =
+        e.kind == Entity::Kind::Link ? link_starts(index, e) : region_starts(index, e);
     for (const Start& st : starts) {
-      if (std::getenv("HEXQUANT_DEBUG_FOREST")) std::fprintf(stderr, "FOREST %s d=%s root n%d s%d\n", e.name.c_str(), dir_name(st.d), st.node, st.sector);
+      if (std::getenv("HEXQUANT_DEBUG_FOREST"))
+        std::fprintf(stderr, "FOREST %s d=%s root n%d s%d\n", e.name.c_str(), dir_name(st.d),
+                     st.node, st.sector);
       Forest forest(index, entities, q, length, c, st.d, st.node, st.sector);
       LazyRow row;
       if (forest.run(row)) rows.push_back(std::move(row));

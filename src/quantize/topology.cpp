@@ -16,8 +16,12 @@ namespace {
 
 using Bits = std::vector<std::uint64_t>;
 
-void flip(Bits& b, int i) { b[i >> 6] ^= std::uint64_t{1} << (i & 63); }
-bool test(const Bits& b, int i) { return (b[i >> 6] >> (i & 63)) & 1; }
+void flip(Bits& b, int i) {
+  b[i >> 6] ^= std::uint64_t{1} << (i & 63);
+}
+bool test(const Bits& b, int i) {
+  return (b[i >> 6] >> (i & 63)) & 1;
+}
 
 // Generators of H1(Z2) of the 2-complex formed by `arcs` (the graph) and `patches` (2-cells).
 std::vector<std::vector<HalfArcId>> homology_generators(const MotorcycleComplex& mc,
@@ -217,7 +221,8 @@ std::vector<LazyRow> find_topology_violations(const MotorcycleComplex& mc,
         if (dir_axis(g.dirs[i]) != k) continue;
         (dir_sign(g.dirs[i]) > 0 ? plus : minus) += mc.arcs[g.arcs[i]].length;
       }
-      if (plus == minus) continue;  // degenerate in this dimension in the input: no separation needed
+      if (plus == minus)
+        continue;  // degenerate in this dimension in the input: no separation needed
       const int dominant = plus > minus ? 1 : -1;
       std::map<int, int> coeff;
       for (std::size_t i = 0; i < g.arcs.size(); ++i) {

@@ -22,12 +22,12 @@ using namespace quantize_detail;
 
 struct Element {
   int entity = -1;
-  int block_arc = -1;       // for arcs of links: index into Block::arcs
+  int block_arc = -1;  // for arcs of links: index into Block::arcs
   BlockId block;
-  IBox box;                 // in the block's q-chart
-  std::set<int> nodes;      // MC nodes of the element
-  std::set<int> arcs;       // MC arcs of the element (the arc itself, or the patch boundary)
-  int axes = 0;             // axes along which it extends (bit mask)
+  IBox box;             // in the block's q-chart
+  std::set<int> nodes;  // MC nodes of the element
+  std::set<int> arcs;   // MC arcs of the element (the arc itself, or the patch boundary)
+  int axes = 0;         // axes along which it extends (bit mask)
   std::string name;
 };
 
@@ -37,7 +37,9 @@ struct QMap {
   IVec t{0, 0, 0};
   IVec apply(const IVec& x) const { return rotate(r, x) + t; }
   IBox apply(const IBox& b) const { return b.rotated(r).moved(t); }
-  QMap then(const QTransition& s) const { return {s.rotation * r, rotate(s.rotation, t) + s.translation}; }
+  QMap then(const QTransition& s) const {
+    return {s.rotation * r, rotate(s.rotation, t) + s.translation};
+  }
   QMap inverse() const {
     const Rotation ri = r.inverse();
     const IVec m = rotate(ri, t);
@@ -254,7 +256,8 @@ QuantizationCheck check_quantization(const MotorcycleComplex& mc,
   for (int xi = 0; xi < static_cast<int>(elements.size()); ++xi) {
     const Element& x = elements[xi];
     std::set<std::pair<int, IBox>> seen;
-    std::vector<std::tuple<BlockId, IBox, QMap, std::string>> stack{{x.block, x.box, QMap{}, std::to_string(x.block.idx)}};
+    std::vector<std::tuple<BlockId, IBox, QMap, std::string>> stack{
+        {x.block, x.box, QMap{}, std::to_string(x.block.idx)}};
     seen.insert({x.block.idx, x.box});
     while (!stack.empty()) {
       auto [b, f, map, chain] = stack.back();
@@ -267,16 +270,25 @@ QuantizationCheck check_quantization(const MotorcycleComplex& mc,
         const int common_x = x.axes & rotate_mask(map.inverse().r, y.axes);
         const int common_y = y.axes & rotate_mask(map.r, x.axes);
         bool legit = false;
-        for (const IVec& p : shared_points(ix, ent, q, lp, x, y.entity)) legit = legit || in_span(back, p, common_x);
-        for (const IVec& p : shared_points(ix, ent, q, lp, y, x.entity)) legit = legit || in_span(here, p, common_y);
+        for (const IVec& p : shared_points(ix, ent, q, lp, x, y.entity))
+          legit = legit || in_span(back, p, common_x);
+        for (const IVec& p : shared_points(ix, ent, q, lp, y, x.entity))
+          legit = legit || in_span(here, p, common_y);
         if (legit) continue;
         if (std::getenv("HEXQUANT_DEBUG_CHECK")) {
           auto bs = [](const IBox& b) {
-            return "[" + std::to_string(b.lo[0]) + "," + std::to_string(b.lo[1]) + "," + std::to_string(b.lo[2]) + " .. " + std::to_string(b.hi[0]) + "," + std::to_string(b.hi[1]) + "," + std::to_string(b.hi[2]) + "]";
+            return "[" + std::to_string(b.lo[0]) + "," + std::to_string(b.lo[1]) + "," +
+                   std::to_string(b.lo[2]) + " .. " + std::to_string(b.hi[0]) + "," +
+                   std::to_string(b.hi[1]) + "," + std::to_string(b.hi[2]) + "]";
           };
           std::string sh;
           for (const IVec& p : shared_points(ix, ent, q, lp, x, y.entity)) sh += bs(IBox::point(p));
-          std::fprintf(stderr, "DBG %s (block %d box %s) vs %s (block %d box %s) here %s back %s shared %s chain %s\n", x.name.c_str(), x.block.idx, bs(x.box).c_str(), y.name.c_str(), b.idx, bs(y.box).c_str(), bs(here).c_str(), bs(back).c_str(), sh.c_str(), chain.c_str());
+          std::fprintf(stderr,
+                       "DBG %s (block %d box %s) vs %s (block %d box %s) here %s back %s shared %s "
+                       "chain %s\n",
+                       x.name.c_str(), x.block.idx, bs(x.box).c_str(), y.name.c_str(), b.idx,
+                       bs(y.box).c_str(), bs(here).c_str(), bs(back).c_str(), sh.c_str(),
+                       chain.c_str());
         }
         valid = false;
         const auto key = std::minmax(x.entity, y.entity);
@@ -291,7 +303,10 @@ QuantizationCheck check_quantization(const MotorcycleComplex& mc,
           if (!pr.intersects(f)) continue;
           const QTransition t = patch_qtransition(mc, ix.positions, q, hp);
           const IBox nf = pr.intersection(f).rotated(t.rotation).moved(t.translation);
-          if (seen.insert({nb.idx, nf}).second) stack.push_back({nb, nf, map.then(t), chain + " -p" + std::to_string(hp.patch().idx) + "-> " + std::to_string(nb.idx)});
+          if (seen.insert({nb.idx, nf}).second)
+            stack.push_back(
+                {nb, nf, map.then(t),
+                 chain + " -p" + std::to_string(hp.patch().idx) + "-> " + std::to_string(nb.idx)});
         }
       }
     }
