@@ -22,3 +22,8 @@ target_compile_definitions(bench_sanitize PRIVATE
 add_executable(bench_trace bench_trace.cpp)
 target_link_libraries(bench_trace PRIVATE hexquant::trace hexquant_flags)
 target_compile_definitions(bench_trace PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# bench_quantize: Table 1 (coarsest quantization per value range) and ms per arc.
+add_executable(bench_quantize bench_quantize.cpp)
+target_link_libraries(bench_quantize PRIVATE hexquant::quantize hexquant_flags)
+target_compile_definitions(bench_quantize PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
