@@ -5,6 +5,7 @@
 
 #include "cli/common.h"
 #include "param/param.h"
+#include "seamless/seamless.h"
 
 namespace hexquant::cli {
 namespace {
@@ -93,6 +94,7 @@ void print_table(const Json& j) {
                               f["faces"].dump());
   row("parametric_volume", std::to_string(j["parametric_volume"].get<double>()));
   row("exactly seamless", j["exact"].get<bool>() ? "yes" : "no");
+  row("truly seamless", j["truly_seamless_check"].get<std::string>());
   row("seconds", std::to_string(j["seconds"].get<double>()));
 }
 
@@ -107,6 +109,10 @@ int run_info(const InfoOptions& o) {
   const ParamAnalysis pa = analyze(*pm);
   const double analysis_s = sw.seconds();
   Json j = info_json(*pm, pa);
+  // Only reported: the commands that need exact input sanitize it themselves.
+  const SeamlessCheck truly = check_truly_seamless(*pm, pa);
+  j["truly_seamless"] = truly.ok();
+  j["truly_seamless_check"] = truly.message();
   j["read_seconds"] = read_s;
   j["analysis_seconds"] = analysis_s;
   j["seconds"] = total.seconds();

@@ -16,6 +16,7 @@ struct McCliOptions {
   std::string vtk;
   bool check = false;
   bool walls_from_input = false;
+  bool no_sanitize = false;
 };
 
 Json counts_json(const MotorcycleComplex& mc) {
@@ -111,6 +112,8 @@ int run_mc(const McCliOptions& o) {
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   stages["read"] = sw.seconds();
+  Json sanitized;
+  if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized); rc != kOk) return rc;
   // Walls come from the input until a tracer exists; --walls-from-input states it explicitly.
   if (!pm->has_walls) {
     return report_error(make_error(ErrorCode::InvalidInput,
@@ -147,6 +150,7 @@ int run_mc(const McCliOptions& o) {
   j["validation_failure_count"] = v.n_failures;
   j["validation_failures"] = v.failures;
   j["stage_seconds"] = stages;
+  j["sanitize"] = sanitized;
   j["seconds"] = total.seconds();
   if (o.common.json) {
     print_json(j);
@@ -178,6 +182,7 @@ void register_mc(CLI::App& app, Commands& commands) {
   cmd->add_flag("--walls-from-input", o->walls_from_input,
                 "Take the walls from the file's wall section (currently the only source of walls; "
                 "a file without walls is an error)");
+  add_no_sanitize(cmd, o->no_sanitize);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_mc(*o); }});
 }

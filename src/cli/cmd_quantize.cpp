@@ -20,6 +20,7 @@ struct QuantizeCliOptions {
   double time_limit = 300;
   std::string constraints;
   bool no_lazy = false;
+  bool no_sanitize = false;
 };
 
 int run_quantize(const QuantizeCliOptions& o) {
@@ -27,6 +28,8 @@ int run_quantize(const QuantizeCliOptions& o) {
   const Logger log = o.common.logger();
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
+  Json sanitized;
+  if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized); rc != kOk) return rc;
   const ParamAnalysis pa = analyze(*pm);
   if (!pm->has_walls) {
     return report_error(
@@ -78,6 +81,7 @@ int run_quantize(const QuantizeCliOptions& o) {
   j["seconds_solve"] = q->seconds_solve;
   j["seconds_quantize"] = q->seconds;
   j["ms_per_arc"] = 1000.0 * q->seconds / std::max(1, mc->n_arcs());
+  j["sanitize"] = sanitized;
   j["seconds"] = total.seconds();
   if (o.common.json) {
     print_json(j);
@@ -111,6 +115,7 @@ void register_quantize(CLI::App& app, Commands& commands) {
                 "Ablation: only consistency (7), non-negative blocks (8) and link non-collapse "
                 "(10), no separation or topology constraints (the result may be invalid; the "
                 "independent check reports it)");
+  add_no_sanitize(cmd, o->no_sanitize);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_quantize(*o); }});
 }

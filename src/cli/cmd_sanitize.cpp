@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 // hexquant sanitize IN -o OUT: make a floating-point seamless map truly seamless (exactly).
 #include <cstdio>
-#include <stdexcept>
 
 #include "cli/common.h"
 #include "io/hexex.h"
@@ -16,35 +15,6 @@ struct SanitizeCmdOptions {
   bool exact = false;
   SanitizeOptions sanitize;
 };
-
-// The file with every parameter written as the exact decimal expansion of its (double) value,
-// which parse_rational reads back as the same rational. The rest is format_hexex's output.
-std::string format_decimal(const HexexFile& f) {
-  const std::string text = format_hexex(f, {});
-  // Lines: vertex count, positions, tet count, tets, then walls/features unchanged.
-  std::size_t pos = 0, count_line = 0;
-  for (std::size_t line = 0; line < f.positions.size() + 2; ++line) {
-    count_line = pos;
-    pos = text.find('\n', pos) + 1;
-  }
-  if (text.compare(count_line, pos - 1 - count_line, std::to_string(f.tets.size())) != 0)
-    throw std::logic_error("format_decimal: unexpected .hexex layout");
-  std::size_t end = pos;
-  for (std::size_t line = 0; line < f.tets.size(); ++line) end = text.find('\n', end) + 1;
-  std::string out = text.substr(0, pos);
-  out.reserve(text.size() + f.tets.size() * 400);
-  for (std::size_t t = 0; t < f.tets.size(); ++t) {
-    for (int i = 0; i < 4; ++i) out += std::to_string(f.tets[t][i]) + ' ';
-    for (int i = 0; i < 4; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        out += exact_decimal(f.params[4 * t + i][k]);
-        out += (i == 3 && k == 2) ? '\n' : ' ';
-      }
-    }
-  }
-  out += text.substr(end);
-  return out;
-}
 
 // First chart value that is not exactly a double, for the explanation.
 std::string first_non_double(const ParamMesh& pm) {
@@ -126,7 +96,7 @@ int run_sanitize(SanitizeCmdOptions& o) {
   if (o.exact) {
     written = write_hexex(o.output, file, {});
   } else if (rep.double_exact) {
-    written = write_file_atomic(o.output, format_decimal(file));
+    written = write_hexex(o.output, file, {.exact = false});  // exact decimals of the doubles
   } else {
     return report_error(
         make_error(ErrorCode::StageFailed,

@@ -15,6 +15,7 @@ struct TraceCliOptions {
   CommonOptions common;
   std::string input, write_walls;
   bool no_reduce = false, keep_singular_walls = false, split_self_adjacent = false;
+  bool no_sanitize = false;
 };
 
 double peak_memory_mb() {
@@ -40,6 +41,8 @@ int run_trace(const TraceCliOptions& o) {
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   const double read_s = total.seconds();
+  Json sanitized;
+  if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized); rc != kOk) return rc;
   TraceOptions to;
   to.reduce = !o.no_reduce;
   to.keep_singular_walls = o.keep_singular_walls;
@@ -93,6 +96,7 @@ int run_trace(const TraceCliOptions& o) {
   stage["check"] = check_s;
   stage["write"] = write_s;
   j["stage_seconds"] = stage;
+  j["sanitize"] = sanitized;
   j["seconds"] = total.seconds();
   j["peak_memory_mb"] = peak_memory_mb();
   if (o.common.json) {
@@ -133,7 +137,7 @@ void register_trace(CLI::App& app, Commands& commands) {
       "trace", "Compute the motorcycle complex's walls from a truly seamless map (ignores walls "
                "stored in the file): spawn fronts at singular and concave edges (and features), "
                "trace them exactly, split toroidal blocks, reduce; every result is checked");
-  cmd->add_option("FILE", o->input, "Input .hexex file (exactly seamless)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("FILE", o->input, "Input .hexex file (sanitized first unless truly seamless)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--write-walls", o->write_walls,
                   "Write the refined mesh with its walls in the MC3D-samples format (exact "
                   "rationals, atomically)");
@@ -143,6 +147,7 @@ void register_trace(CLI::App& app, Commands& commands) {
   cmd->add_flag("--split-self-adjacent", o->split_self_adjacent,
                 "Split blocks that touch themselves by extra walls, and keep the reduction from "
                 "creating such blocks");
+  add_no_sanitize(cmd, o->no_sanitize);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_trace(*o); }});
 }

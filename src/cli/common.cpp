@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "seamless/seamless.h"
+
 namespace hexquant::cli {
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
@@ -38,6 +40,43 @@ int report_error(const Error& e, const CommonOptions& o, Json extra) {
     print_json(j);
   }
   return exit_code_for(e.code);
+}
+
+void add_no_sanitize(CLI::App* cmd, bool& no_sanitize) {
+  cmd->add_flag("--no-sanitize", no_sanitize,
+                "Do not sanitize the input automatically (by default a map that is not truly "
+                "seamless is first made exactly seamless, see `hexquant sanitize`); a map that is "
+                "not exactly seamless then fails with the error of the stage (exit code 3)");
+}
+
+int sanitize_input(ParamMesh& pm, bool no_sanitize, const CommonOptions& o, Json& report,
+                   ParamAnalysis* analysis) {
+  const Logger log = o.logger();
+  report = Json::object();
+  report["ran"] = false;
+  report["skipped"] = no_sanitize;
+  if (no_sanitize) {
+    report["max_displacement"] = 0.0;
+    report["max_displacement_relative"] = 0.0;
+    report["seconds"] = 0.0;
+    log.info("sanitize: skipped (--no-sanitize)");
+    return kOk;
+  }
+  SanitizeOptions so;
+  so.logger = log;
+  auto s = ensure_truly_seamless(pm, so, analysis);
+  if (!s) {
+    Error e = s.error();
+    e.message = pm.source + ": " + e.message + " (the input must be nearly seamless; see "
+                "`hexquant sanitize --help`)";
+    return report_error(e, o);
+  }
+  report["ran"] = s->ran;
+  report["max_displacement"] = s->max_displacement;
+  report["max_displacement_relative"] = s->max_displacement_relative;
+  report["seconds"] = s->seconds;
+  log.info(s->line());
+  return kOk;
 }
 
 void print_json(const Json& j) {

@@ -11,6 +11,11 @@
 #include "core/error.h"
 #include "core/log.h"
 
+namespace hexquant {
+struct ParamMesh;
+struct ParamAnalysis;
+}  // namespace hexquant
+
 namespace hexquant::cli {
 
 using Json = nlohmann::ordered_json;
@@ -35,6 +40,18 @@ int exit_code_for(ErrorCode code);
 
 /// Prints the JSON report (one object, one line) to stdout.
 void print_json(const Json& j);
+
+/// Adds --no-sanitize (skip the automatic sanitization of sanitize_input) to a command.
+void add_no_sanitize(CLI::App* cmd, bool& no_sanitize);
+
+/// The automatic sanitization of every command that needs an exactly seamless map: runs
+/// ensure_truly_seamless (seamless/seamless.h; an exact check only, when the map already passes)
+/// on `pm` unless `no_sanitize`, prints its line() via the logger and stores the report object
+/// {ran, skipped, max_displacement, max_displacement_relative, seconds} in `report`. Returns kOk,
+/// or the exit code after reporting the error (4 with the named reason if sanitization fails).
+/// `analysis` (optional) receives analyze() of the final map when sanitization ran or checked.
+int sanitize_input(ParamMesh& pm, bool no_sanitize, const CommonOptions& o, Json& report,
+                   ParamAnalysis* analysis = nullptr);
 
 /// A subcommand and the function that runs it once it was selected.
 struct Command {

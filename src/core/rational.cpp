@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "core/rational.h"
 
+#include <bit>
 #include <charconv>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 
 namespace hexquant {
 
@@ -48,7 +50,103 @@ void set_mpz(mpz_class& z, std::string_view s) {
   mpz_set_str(z.get_mpz_t(), buf.c_str(), 10);
 }
 
+// Appends sign, digits / 10^k in positional notation (no exponent, no trailing zeros). `digits`
+// is the decimal text of a non-negative integer.
+void append_scaled(std::string& out, bool negative, std::string_view digits, std::size_t k) {
+  if (negative) out += '-';
+  if (k == 0) {
+    out.append(digits);
+    return;
+  }
+  std::size_t int_len = digits.size() > k ? digits.size() - k : 0;
+  std::size_t frac_len = k;  // digits after the point, incl. leading zeros; drop trailing zeros
+  std::size_t end = digits.size();
+  while (frac_len > 0 && end > int_len && digits[end - 1] == '0') {
+    --end;
+    --frac_len;
+  }
+  if (int_len == 0) {
+    out += '0';
+  } else {
+    out.append(digits.substr(0, int_len));
+  }
+  if (frac_len == 0) return;
+  out += '.';
+  if (digits.size() < k) out.append(k - digits.size(), '0');
+  out.append(digits.substr(int_len, end - int_len));
+}
+
+// |num| / 2^k as exact decimal: |num| * 5^k / 10^k.
+void append_dyadic(std::string& out, const mpz_class& num, unsigned long k) {
+  mpz_class scaled;
+  mpz_ui_pow_ui(scaled.get_mpz_t(), 5, k);
+  scaled *= num;
+  const bool negative = sgn(scaled) < 0;
+  mpz_abs(scaled.get_mpz_t(), scaled.get_mpz_t());
+  std::string digits(mpz_sizeinbase(scaled.get_mpz_t(), 10) + 1, '\0');
+  mpz_get_str(digits.data(), 10, scaled.get_mpz_t());
+  digits.resize(std::strlen(digits.c_str()));
+  append_scaled(out, negative, digits, k);
+}
+
 }  // namespace
+
+std::string exact_decimal(const Rational& q) {
+  const mpz_class& den = q.get_den();
+  if (mpz_popcount(den.get_mpz_t()) != 1)
+    throw std::invalid_argument("exact_decimal: denominator is not a power of two");
+  std::string out;
+  append_dyadic(out, q.get_num(), mpz_scan1(den.get_mpz_t(), 0));
+  return out;
+}
+
+void append_exact_decimal(std::string& out, double d) {
+  if (!std::isfinite(d)) throw std::invalid_argument("append_exact_decimal: not a finite double");
+  int e = 0;
+  const double f = std::frexp(std::fabs(d), &e);  // |d| = f * 2^e, f in [0.5, 1)
+  // |d| = m * 2^(e - 53) with an integer m < 2^53 (exact, also for subnormals).
+  auto m = static_cast<std::uint64_t>(std::ldexp(f, 53));
+  int shift = e - 53;
+  if (m == 0) {
+    out += '0';
+    return;
+  }
+  const int tz = std::countr_zero(m);
+  m >>= tz;
+  shift += tz;
+  const bool negative = d < 0;
+  char buf[24];
+  if (shift >= 0) {  // an integer
+    if (shift + std::bit_width(m) <= 64) {
+      const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, m << shift);
+      (void)ec;
+      append_scaled(out, negative, std::string_view(buf, ptr - buf), 0);
+      return;
+    }
+    mpz_class z(static_cast<unsigned long>(m));
+    mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), static_cast<unsigned long>(shift));
+    if (negative) z = -z;
+    append_dyadic(out, z, 0);
+    return;
+  }
+  // m odd, |d| = m * 5^k / 10^k with k = -shift; 5^k fits beside m in 64 bits for small k.
+  const auto k = static_cast<unsigned long>(-shift);
+  std::uint64_t scaled = m;
+  bool fits = true;
+  for (unsigned long i = 0; i < k && fits; ++i) {
+    fits = scaled <= std::numeric_limits<std::uint64_t>::max() / 5;
+    scaled *= 5;
+  }
+  if (fits) {
+    const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, scaled);
+    (void)ec;
+    append_scaled(out, negative, std::string_view(buf, ptr - buf), k);
+    return;
+  }
+  mpz_class z(static_cast<unsigned long>(m));
+  if (negative) z = -z;
+  append_dyadic(out, z, k);
+}
 
 ParseStatus parse_rational(std::string_view t, Rational& out) {
   if (t.empty()) return ParseStatus::Empty;

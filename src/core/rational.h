@@ -100,6 +100,15 @@ ParseStatus parse_double(std::string_view token, double& out);
 /// "p/q", or "p" for integers.
 std::string to_string(const Rational& q);
 
+/// Exact decimal expansion of a dyadic rational (every finite double is one), e.g.
+/// "-0.0002765953540802001953125": parse_rational reads it back as the same rational and strtod
+/// as the same double. Throws std::invalid_argument unless the denominator is a power of two.
+std::string exact_decimal(const Rational& dyadic);
+/// Appends the exact decimal expansion of the finite double `d` (same text as
+/// exact_decimal(from_double(d)), without building a rational). A double in [1, 2) takes at
+/// most 54 characters (plus a sign), the longest (subnormals) 1077.
+void append_exact_decimal(std::string& out, double d);
+
 inline double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};

@@ -318,7 +318,7 @@ Result<HexexFile> read_hexex(const std::string& path) {
 
 std::string format_hexex(const HexexFile& f, const HexexWriteOptions& options) {
   std::string out;
-  out.reserve(f.tets.size() * (options.exact ? 400 : 250) + f.positions.size() * 64);
+  out.reserve(f.tets.size() * (options.exact ? 400 : 600) + f.positions.size() * 64);
   out += std::to_string(f.positions.size()) + "\n";
   for (const Vec3d& p : f.positions) {
     for (int k = 0; k < 3; ++k) {
@@ -339,7 +339,9 @@ std::string format_hexex(const HexexFile& f, const HexexWriteOptions& options) {
         if (options.exact) {
           append_rational(out, q);
         } else {
-          append_double(out, q.get_d());
+          // The reader takes decimal parameters at their exact value, so shortest round-trip
+          // text (0.1) would read back as a different rational than the double written.
+          append_exact_decimal(out, q.get_d());
         }
         out += (i == 3 && k == 2) ? '\n' : ' ';
       }

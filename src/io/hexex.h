@@ -49,7 +49,11 @@ Result<HexexFile> read_hexex(const std::string& path);
 Result<HexexFile> parse_hexex(std::string_view text, const std::string& name);
 
 struct HexexWriteOptions {
-  bool exact = true;      // parameters as canonical p/q (round-trip exact) instead of doubles
+  /// Parameters as canonical p/q (round-trip exact). Otherwise each parameter is rounded to a
+  /// double (mpq_get_d) and written as that double's exact decimal expansion, so reading the file
+  /// gives exactly the doubles' values (a double-exact map round-trips bit-identically).
+  /// Positions and wall distances are always shortest round-trip doubles (read as doubles).
+  bool exact = true;
   bool walls = true;      // write the wall section if present
   bool features = true;   // write the feature section if present
 };

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
 #include "seamless/detail.h"
 
@@ -223,25 +222,6 @@ bool is_double_exact(const ParamMesh& pm) {
     }
   }
   return true;
-}
-
-std::string exact_decimal(const Rational& q) {
-  const mpz_class& den = q.get_den();
-  if (mpz_popcount(den.get_mpz_t()) != 1)
-    throw std::invalid_argument("exact_decimal: denominator is not a power of two");
-  const unsigned long k = mpz_scan1(den.get_mpz_t(), 0);
-  mpz_class five;
-  mpz_ui_pow_ui(five.get_mpz_t(), 5, k);
-  const mpz_class scaled = abs(q.get_num()) * five;  // |q| = scaled / 10^k
-  std::string digits = scaled.get_str();
-  std::string out = sgn(q) < 0 ? "-" : "";
-  if (k == 0) return out + digits;
-  if (digits.size() <= k) digits.insert(0, k + 1 - digits.size(), '0');
-  std::string frac = digits.substr(digits.size() - k);
-  while (!frac.empty() && frac.back() == '0') frac.pop_back();
-  out += digits.substr(0, digits.size() - k);
-  if (!frac.empty()) out += "." + frac;
-  return out;
 }
 
 }  // namespace hexquant

@@ -162,8 +162,4 @@ Result<SanitizeSummary> ensure_truly_seamless(ParamMesh& pm, const SanitizeOptio
 /// True iff every chart value is exactly representable as a double.
 bool is_double_exact(const ParamMesh& pm);
 
-/// Exact decimal expansion of a dyadic rational (every double has one), e.g. "-0.0002765953540802001953125";
-/// read back exactly by parse_rational. Requires a power-of-two denominator.
-std::string exact_decimal(const Rational& dyadic);
-
 }  // namespace hexquant

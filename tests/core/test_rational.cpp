@@ -1,6 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
 #include "core/rational.h"
 
 namespace hexquant {
@@ -73,6 +79,53 @@ TEST(Rational, RoundTripsThroughText) {
     ASSERT_EQ(parse_rational(to_string(q), back), ParseStatus::Ok);
     EXPECT_EQ(back, q);
     EXPECT_EQ(to_string(q), s);
+  }
+}
+
+TEST(Rational, ExactDecimalOfDyadics) {
+  EXPECT_EQ(exact_decimal(from_double(0.5)), "0.5");
+  EXPECT_EQ(exact_decimal(from_double(-0.0002765953540802001953125)),
+            "-0.0002765953540802001953125");
+  EXPECT_EQ(exact_decimal(Rational(-3)), "-3");
+  EXPECT_EQ(exact_decimal(Rational(0)), "0");
+  EXPECT_EQ(exact_decimal(Rational(1, 1024)), "0.0009765625");
+  EXPECT_EQ(exact_decimal(Rational(-5, 2)), "-2.5");
+  EXPECT_EQ(exact_decimal(from_double(0.1)),
+            "0.1000000000000000055511151231257827021181583404541015625");
+  EXPECT_THROW(exact_decimal(Rational(1, 3)), std::invalid_argument);
+  EXPECT_THROW(exact_decimal(Rational(1, 10)), std::invalid_argument);
+}
+
+// append_exact_decimal(d) is the text of exact_decimal(from_double(d)); it reads back as the
+// same rational (parse_rational) and as the same double (parse_double, i.e. any strtod).
+void expect_exact_decimal(double d) {
+  std::string s;
+  append_exact_decimal(s, d);
+  EXPECT_EQ(s, exact_decimal(from_double(d))) << d;
+  EXPECT_LE(s.size(), 1077u);
+  Rational q;
+  ASSERT_EQ(parse_rational(s, q), ParseStatus::Ok) << s;
+  EXPECT_EQ(q, from_double(d)) << s;
+  double back = 0;
+  ASSERT_EQ(parse_double(s, back), ParseStatus::Ok) << s;
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(back), std::bit_cast<std::uint64_t>(d == 0 ? 0.0 : d))
+      << s;
+}
+
+TEST(Rational, ExactDecimalOfDoublesRoundTrips) {
+  using L = std::numeric_limits<double>;
+  for (double d : {0.0, -0.0, 1.0, -2.5, 0.1, 1e-300, -123456.789, 0x1.fffffffffffffp-3, 4e15,
+                   9007199254740993.0, 18446744073709551616.0, 3.0e19, L::max(), -L::max(),
+                   L::min(), L::denorm_min(), -L::denorm_min(), L::epsilon(), 1.0 / 3.0}) {
+    expect_exact_decimal(d);
+  }
+  // Random bit patterns (every exponent) and random values of typical parameter magnitudes.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1000.0, 1000.0);
+  for (int i = 0; i < 3000; ++i) {
+    const double bits = std::bit_cast<double>(rng());
+    if (std::isfinite(bits)) expect_exact_decimal(bits);
+    expect_exact_decimal(u(rng));
   }
 }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <limits>
 
 #include "io/hexex.h"
 #include "param/param.h"
@@ -66,6 +67,72 @@ TEST(Hexex, ExactRoundTripOnEverySampleFile) {
     EXPECT_EQ(g->features.faces, f->features.faces);
     EXPECT_EQ(g->features.edges, f->features.edges);
   }
+}
+
+// Every parameter of `f` rounded to a double (what a floating-point pipeline holds).
+HexexFile to_doubles(HexexFile f) {
+  for (Vec3Q& x : f.params) {
+    for (int k = 0; k < 3; ++k) x[k] = from_double(x[k].get_d());
+  }
+  return f;
+}
+
+// exact = false writes each parameter as the exact decimal expansion of its double: a map whose
+// values are all doubles reads back bit-identically (the shortest round-trip text "0.1" would
+// read back as 1/10, a different rational than the double written).
+TEST(Hexex, DoubleOutputReadsBackAsTheSameDoubles) {
+  HEXQUANT_REQUIRE_DATA();
+  const std::string dir = test::temp_dir();
+  std::uintmax_t exact_bytes = 0, double_bytes = 0;
+  std::size_t tets = 0;
+  for (const auto& rel : test::sample_files()) {
+    const auto f = read_hexex(test::data_path(rel));
+    ASSERT_TRUE(f.ok()) << f.error().message;
+    const HexexFile d = to_doubles(*f);
+    const std::string out = dir + "/doubles.hexex";
+    ASSERT_TRUE(write_hexex(out, d, {.exact = false}).ok());
+    double_bytes += std::filesystem::file_size(out);
+    const auto g = read_hexex(out);
+    ASSERT_TRUE(g.ok()) << g.error().message;
+    EXPECT_FALSE(g->rational_tokens) << rel;
+    ASSERT_EQ(g->params.size(), d.params.size());
+    for (std::size_t i = 0; i < d.params.size(); ++i) ASSERT_EQ(g->params[i], d.params[i]) << rel;
+    for (std::size_t i = 0; i < d.positions.size(); ++i)
+      ASSERT_EQ(g->positions[i], d.positions[i]) << rel;
+    EXPECT_EQ(g->tets, d.tets);
+    EXPECT_EQ(g->walls.size(), d.walls.size());
+    ASSERT_TRUE(write_hexex(out, *f).ok());
+    exact_bytes += std::filesystem::file_size(out);
+    tets += f->tets.size();
+  }
+  // The samples' parameters are small dyadics or short fractions: the exact decimals of their
+  // doubles stay within a small factor of the p/q text.
+  RecordProperty("bytes_per_tet_exact", static_cast<int>(exact_bytes / tets));
+  RecordProperty("bytes_per_tet_doubles", static_cast<int>(double_bytes / tets));
+  EXPECT_LE(double_bytes, 3 * exact_bytes);
+}
+
+TEST(Hexex, DoubleOutputOfArbitraryValues) {
+  using L = std::numeric_limits<double>;
+  const std::vector<Rational> values = {
+      Rational(1, 3),          from_double(0.1),         Rational(1, 10),
+      from_double(-1e-300),    from_double(L::max()),    from_double(L::denorm_min()),
+      from_double(123456.789), Rational(-7, 2),          from_double(0x1.fffffffffffffp+60)};
+  HexexFile f;
+  f.positions = {{0, 0, 0}, {0.1, 0, 0}, {0, 1.0 / 3.0, 0}, {0, 0, -1e-300}};
+  f.tets = {{0, 1, 2, 3}};
+  f.params.resize(4);
+  for (int i = 0; i < 12; ++i) f.params[i / 3][i % 3] = values[i % values.size()];
+  const std::string out = test::temp_dir() + "/arbitrary.hexex";
+  ASSERT_TRUE(write_hexex(out, f, {.exact = false}).ok());
+  const auto g = read_hexex(out);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  for (int i = 0; i < 12; ++i) {
+    const Rational& q = f.params[i / 3][i % 3];
+    // Non-dyadic values become their double (mpq_get_d), written exactly.
+    EXPECT_EQ(g->params[i / 3][i % 3], from_double(q.get_d())) << to_string(q);
+  }
+  for (int v = 0; v < 4; ++v) EXPECT_EQ(g->positions[v], f.positions[v]);  // shortest round-trip
 }
 
 TEST(Hexex, AtomicWriteLeavesNothingOnFailure) {

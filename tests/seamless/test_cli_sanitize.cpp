@@ -13,7 +13,7 @@
 namespace hexquant {
 namespace {
 
-// Writes `pm` as a floating-point file (shortest round-trip doubles, as other tools write).
+// Writes `pm` as a floating-point file (each parameter the exact decimal of its double).
 std::string write_float_file(const ParamMesh& pm, const std::string& name) {
   const std::string path = test::temp_dir() + "/" + name;
   HexexWriteOptions w;

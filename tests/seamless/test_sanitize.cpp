@@ -366,19 +366,6 @@ TEST(SanitizeFailure, UnalignedBoundaryIsNotNearlySeamless) {
 
 // --- Pieces ---------------------------------------------------------------------------------
 
-TEST(SanitizeUtil, ExactDecimalRoundTrips) {
-  for (double d : {0.0, 1.0, -2.5, 0.1, 1e-300, -123456.789, 0x1.fffffffffffffp-3, 4e15}) {
-    const Rational q = from_double(d);
-    const std::string s = exact_decimal(q);
-    Rational back;
-    ASSERT_EQ(parse_rational(s, back), ParseStatus::Ok) << s;
-    EXPECT_EQ(back, q) << s;
-  }
-  EXPECT_EQ(exact_decimal(from_double(0.5)), "0.5");
-  EXPECT_EQ(exact_decimal(from_double(-0.0002765953540802001953125)), "-0.0002765953540802001953125");
-  EXPECT_EQ(exact_decimal(Rational(-3)), "-3");
-}
-
 TEST(SanitizeUtil, DoubleExactness) {
   ParamMesh pm = test::box_grid(1, 1, 1);
   EXPECT_TRUE(is_double_exact(pm));
