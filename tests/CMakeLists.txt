@@ -26,3 +26,4 @@ hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp DEPS hexqua
 hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
   DEPS hexquant::param)
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
+hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp DEPS hexquant::igm)

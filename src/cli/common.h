@@ -44,5 +44,6 @@ struct Command {
 using Commands = std::vector<Command>;
 
 void register_info(CLI::App& app, Commands& commands);
+void register_igm(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli

@@ -1,0 +1,229 @@
+// SPDX-License-Identifier: MIT
+// hexquant igm FILE: integer-grid map (quantized from path constraints, or the rounding
+// baseline), or --check of an existing map against Def. 3.
+#include <cstdio>
+
+#include "cli/common.h"
+#include "igm/igm.h"
+#include "io/hexex.h"
+#include "param/param.h"
+
+namespace hexquant::cli {
+namespace {
+
+struct IgmCliOptions {
+  CommonOptions common;
+  std::string input, output, constraints, quantizer = "rounding";
+  double hexes = 0, scale = 0;
+  bool check = false, exact = false;
+  int stiffening = -1;
+  bool no_barrier = false, improve = false, cg = false;
+};
+
+Json check_json(const IgmCheck& c) {
+  Json j = Json::object();
+  j["valid"] = c.valid;
+  j["non_seamless_faces"] = c.non_seamless_faces;
+  j["non_integer_transitions"] = c.non_integer_transitions;
+  j["unaligned_boundary_faces"] = c.unaligned_boundary_faces;
+  j["non_integer_boundary_faces"] = c.non_integer_boundary_faces;
+  j["unaligned_singular_edges"] = c.unaligned_singular_edges;
+  j["non_integer_singular_edges"] = c.non_integer_singular_edges;
+  j["undecided_edges"] = c.undecided_edges;
+  j["inverted_tets"] = c.inverted_tets;
+  j["degenerate_tets"] = c.degenerate_tets;
+  j["unaligned_feature_elements"] = c.unaligned_feature_elements;
+  j["non_integer_feature_elements"] = c.non_integer_feature_elements;
+  j["volume"] = c.volume.get_d();
+  j["reason"] = c.reason;
+  return j;
+}
+
+void row(const char* k, const std::string& v) { std::printf("  %-30s %s\n", k, v.c_str()); }
+
+int run_check(const IgmCliOptions& o) {
+  Stopwatch sw;
+  auto pm = load_param_mesh(o.input);
+  if (!pm) return report_error(pm.error(), o.common);
+  const ParamAnalysis pa = analyze(*pm);
+  const IgmCheck c = check_integer_grid_map(*pm, pa);
+  Json j = Json::object();
+  j["file"] = o.input;
+  j["valid_igm"] = c.valid;
+  j["hexes"] = c.volume.get_d();
+  j["inverted_tets"] = c.inverted_tets + c.degenerate_tets;
+  j["inverted_3d_tets"] = pa.inverted_3d_tets;
+  j["check"] = check_json(c);
+  j["seconds"] = sw.seconds();
+  if (o.common.json) {
+    print_json(j);
+  } else {
+    std::printf("%s\n", o.input.c_str());
+    for (auto& [k, v] : j["check"].items()) {
+      if (k == "valid" || k == "reason") continue;
+      row(k.c_str(), v.dump());
+    }
+    row("inverted_3d_tets (not checked)", std::to_string(pa.inverted_3d_tets));
+    row("valid integer-grid map", c.valid ? "yes" : "no (" + c.reason + ")");
+    row("seconds", std::to_string(j["seconds"].get<double>()));
+  }
+  return c.valid ? kOk : kCheckFailed;
+}
+
+int run_compute(const IgmCliOptions& o) {
+  Stopwatch total;
+  const Logger log = o.common.logger();
+  const bool qgp = o.quantizer == "qgp";
+  if (qgp && o.constraints.empty()) {
+    return report_error(make_error(ErrorCode::Usage,
+                                   "--quantizer qgp needs --constraints FILE (a path-constraint "
+                                   "file written by the quantization stage)"),
+                        o.common);
+  }
+  if (!qgp && !(o.hexes > 0) && !(o.scale > 0)) {
+    return report_error(make_error(ErrorCode::Usage, "--quantizer rounding needs --hexes N or --scale s"),
+                        o.common);
+  }
+  Stopwatch sw;
+  auto pm = load_param_mesh(o.input);
+  if (!pm) return report_error(pm.error(), o.common);
+  const ParamAnalysis pa = analyze(*pm);
+  const double read_s = sw.seconds();
+  double scale = o.scale > 0 ? o.scale : scale_for_hex_count(o.hexes, pa.parametric_volume);
+
+  InjectivityOptions inj;
+  if (o.stiffening >= 0) inj.stiffening_iterations = o.stiffening;
+  inj.barrier = !o.no_barrier;
+  inj.improve_valid = o.improve;
+
+  Result<IgmResult> res = make_error(ErrorCode::StageFailed, "igm: not run");
+  if (qgp) {
+    auto pcs = read_path_constraints(o.constraints);
+    if (!pcs) return report_error(pcs.error(), o.common);
+    if (!(scale > 0)) scale = pcs->scale;
+    IgmOptions io;
+    io.scale = scale;
+    io.injectivity = inj;
+    io.logger = log;
+    res = compute_integer_grid_map(*pm, pa, *pcs, io);
+  } else {
+    RoundingOptions ro;
+    ro.scale = scale;
+    ro.injectivity = inj;
+    ro.full_resolve = !o.cg;
+    ro.logger = log;
+    res = compute_rounding_igm(*pm, pa, ro);
+  }
+  if (!res) return report_error(res.error(), o.common);
+  const IgmReport& r = res->report;
+
+  double write_s = 0;
+  if (!o.output.empty()) {
+    Stopwatch ws;
+    HexexWriteOptions wo;
+    wo.exact = o.exact;
+    auto w = write_hexex(o.output, to_hexex(res->map), wo);
+    if (!w) return report_error(w.error(), o.common);
+    write_s = ws.seconds();
+  }
+
+  Json j = Json::object();
+  j["file"] = o.input;
+  j["quantizer"] = o.quantizer;
+  j["target_hexes"] = o.hexes;
+  j["scale"] = r.scale;
+  j["hexes"] = r.hexes;
+  j["volume"] = r.volume.get_d();
+  j["inverted_tets_before"] = r.inverted_tets_before;
+  j["inverted_tets"] = r.inverted_tets;
+  j["valid_igm"] = r.valid_igm;
+  j["min_det"] = r.min_det;
+  j["mean_det"] = r.mean_det;
+  j["energy"] = r.energy;
+  j["stiffening_iterations"] = r.stiffening_iterations;
+  j["barrier_iterations"] = r.barrier_iterations;
+  j["integer_unknowns"] = r.integer_unknowns;
+  j["rounding_batches"] = r.rounding_batches;
+  j["non_integer_dependents"] = r.non_integer_dependents;
+  j["max_constraint_residual"] = r.max_constraint_residual;
+  j["regions"] = r.regions;
+  j["cut_faces"] = r.cut_faces;
+  j["cut_pieces"] = r.cut_pieces;
+  j["variables"] = r.variables;
+  j["free_variables"] = r.free_variables;
+  j["constraint_rows"] = r.constraint_rows;
+  j["redundant_rows"] = r.redundant_rows;
+  j["double_exact"] = r.double_exact;
+  j["check"] = check_json(r.check);
+  Json stages = Json::object();
+  stages["read+analysis"] = read_s;
+  for (const StageTime& s : r.stages) stages[s.name] = s.seconds;
+  if (!o.output.empty()) stages["write"] = write_s;
+  j["stages"] = stages;
+  j["output"] = o.output;
+  j["seconds"] = total.seconds();
+  if (o.common.json) {
+    print_json(j);
+  } else {
+    std::printf("%s (quantizer %s, scale %.6g)\n", o.input.c_str(), o.quantizer.c_str(), r.scale);
+    for (auto& [k, v] : stages.items()) row(("time " + k).c_str(), std::to_string(v.get<double>()) + " s");
+    row("hexes (quantized volume)", std::to_string(r.hexes));
+    row("integer unknowns", std::to_string(r.integer_unknowns));
+    row("inverted tets before repair", std::to_string(r.inverted_tets_before));
+    row("inverted tets after repair", std::to_string(r.inverted_tets));
+    row("stiffening / barrier iters", std::to_string(r.stiffening_iterations) + " / " +
+                                          std::to_string(r.barrier_iterations));
+    row("min / mean det J (normalized)", std::to_string(r.min_det) + " / " + std::to_string(r.mean_det));
+    row("valid integer-grid map", r.valid_igm ? "yes" : "no (" + r.check.reason + ")");
+    row("seconds", std::to_string(j["seconds"].get<double>()));
+  }
+  if (!r.valid_igm) {
+    log.info("the result is not a valid integer-grid map: " + r.check.reason);
+    return kCheckFailed;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void register_igm(CLI::App& app, Commands& commands) {
+  auto o = std::make_shared<IgmCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "igm", "Compute an integer-grid map (paper Sec. 6) from an exact seamless map: quantized "
+             "from path constraints (--quantizer qgp --constraints FILE) or by the classical "
+             "incremental rounding baseline (--quantizer rounding); or --check a .hexex against "
+             "Def. 3. Exit code 1 if the result (or the checked file) is not a valid integer-grid "
+             "map; the map is still written.");
+  cmd->add_option("FILE", o->input, "Input .hexex file (exact seamless map, or the map to check)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--check", o->check,
+                "Only check FILE: Oct transitions with integer translations, boundary and singular "
+                "parameters integral, feature elements on the grid, det J > 0 (all exact)");
+  auto* hexes = cmd->add_option("--hexes", o->hexes,
+                                "Target hex count N; the scale is s = cbrt(N / parametric volume)")
+                    ->check(CLI::PositiveNumber);
+  cmd->add_option("--scale", o->scale, "Scale s of the target map s * u (instead of --hexes)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(hexes);
+  cmd->add_option("--quantizer", o->quantizer,
+                  "qgp: impose the path constraints of --constraints; rounding: the baseline")
+      ->check(CLI::IsMember({"qgp", "rounding"}));
+  cmd->add_option("--constraints", o->constraints,
+                  "Path-constraint file (format: see README, 'hexquant-path-constraints 1'); its "
+                  "scale is used unless --scale/--hexes is given")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o->output, "Write the integer-grid map here (.hexex)");
+  cmd->add_flag("--exact", o->exact, "Write exact rational parameters p/q (default: doubles)");
+  cmd->add_option("--stiffening", o->stiffening, "Stiffening iterations (default 30)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-barrier", o->no_barrier, "Skip the foldover-free barrier untangling");
+  cmd->add_flag("--improve", o->improve, "Run the barrier also when the map is already injective");
+  cmd->add_flag("--cg", o->cg,
+                "Rounding: update with conjugate gradients between batches (CoMISo/AlgoHex) "
+                "instead of full re-solves");
+  add_common(cmd, o->common);
+  commands.push_back({cmd, [o] { return o->check ? run_check(*o) : run_compute(*o); }});
+}
+
+}  // namespace hexquant::cli

@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: MIT
+// Foldover-free untangling (Garanzha, Kaporin, Kudryavtseva, Protais, Ray, Sokolov 2021) in the
+// reduced variables: every linear constraint of the integer-grid map stays exact because only z
+// moves (reparam.md §6.2). Projected Newton: per-tet Hessians projected to PSD in J-space.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "igm/numeric.h"
+
+namespace hexquant::igm {
+namespace {
+
+constexpr double kTheta = 0.5;  // shape / volume balance of the reference implementation
+
+using Vec9 = Eigen::Matrix<double, 9, 1>;
+using Mat9 = Eigen::Matrix<double, 9, 9>;
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+
+struct Chi {
+  double v, d1, d2;  // chi(D, eps) and its first two derivatives in D
+};
+
+Chi chi(double d, double eps) {
+  const double r = std::sqrt(eps * eps + d * d);
+  Chi c;
+  if (d >= 0) {
+    c.v = 0.5 * (d + r);
+    c.d1 = 0.5 + 0.5 * d / r;
+  } else {  // stable forms for D < 0
+    c.v = eps * eps / (2 * (r - d));
+    c.d1 = eps * eps / (2 * r * (r - d));
+  }
+  c.d2 = eps * eps / (2 * r * r * r);
+  return c;
+}
+
+Eigen::Matrix3d jacobian(const TetData& data, int t, const std::vector<double>& x) {
+  Eigen::Matrix3d j = Eigen::Matrix3d::Zero();
+  const auto& var = data.var[t];
+  const auto& b = data.jac[t];
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 3; ++l) j(k, l) += x[var[3 * i + k]] * b[3 * i + l];
+  return j;
+}
+
+// f_eps(J) = (1 - theta) tr(J^T J) / chi^(2/3) + theta (D^2 + 1) / chi.
+double energy_of(const Eigen::Matrix3d& j, double eps) {
+  const double d = j.determinant();
+  const Chi c = chi(d, eps);
+  return (1 - kTheta) * j.squaredNorm() / std::cbrt(c.v * c.v) + kTheta * (d * d + 1) / c.v;
+}
+
+// Gradient and PSD-projected Hessian of f_eps with respect to vec(J) (index 3k + l).
+void derivatives(const Eigen::Matrix3d& j, double eps, Vec9& grad, Mat9& hess) {
+  const double d = j.determinant();
+  const double f2 = j.squaredNorm();
+  const Chi c = chi(d, eps);
+  const double c23 = std::cbrt(c.v * c.v);  // chi^(2/3)
+  const double gf = (1 - kTheta) / c23;
+  const double gfd = -(2.0 / 3.0) * (1 - kTheta) * c.d1 / (c23 * c.v);
+  const double gd = -(2.0 / 3.0) * (1 - kTheta) * f2 * c.d1 / (c23 * c.v) +
+                    kTheta * (2 * d / c.v - (d * d + 1) * c.d1 / (c.v * c.v));
+  const double gdd =
+      (1 - kTheta) * f2 * ((10.0 / 9.0) * c.d1 * c.d1 / (c23 * c.v * c.v) - (2.0 / 3.0) * c.d2 / (c23 * c.v)) +
+      kTheta * (2 / c.v - 4 * d * c.d1 / (c.v * c.v) - (d * d + 1) * c.d2 / (c.v * c.v) +
+                2 * (d * d + 1) * c.d1 * c.d1 / (c.v * c.v * c.v));
+  Vec9 gF, gD;
+  Eigen::Matrix3d cof;  // d det / dJ
+  cof.row(0) = j.row(1).cross(j.row(2));
+  cof.row(1) = j.row(2).cross(j.row(0));
+  cof.row(2) = j.row(0).cross(j.row(1));
+  for (int k = 0; k < 3; ++k)
+    for (int l = 0; l < 3; ++l) {
+      gF[3 * k + l] = 2 * j(k, l);
+      gD[3 * k + l] = cof(k, l);
+    }
+  grad = gf * gF + gd * gD;
+  // Hessian of det: d2 det / dJ_ra dJ_sb = eps(r,s,t) eps(a,b,c) J_tc for r != s, a != b.
+  Mat9 hd = Mat9::Zero();
+  auto levi = [](int a, int b, int c) { return (a - b) * (b - c) * (c - a) / 2; };
+  for (int r = 0; r < 3; ++r)
+    for (int s = 0; s < 3; ++s) {
+      if (r == s) continue;
+      const int t = 3 - r - s;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+          if (a == b) continue;
+          const int cc = 3 - a - b;
+          hd(3 * r + a, 3 * s + b) = levi(r, s, t) * levi(a, b, cc) * j(t, cc);
+        }
+    }
+  hess = 2 * gf * Mat9::Identity() + gd * hd + gfd * (gF * gD.transpose() + gD * gF.transpose()) +
+         gdd * gD * gD.transpose();
+  Eigen::SelfAdjointEigenSolver<Mat9> es(hess);
+  Vec9 ev = es.eigenvalues();
+  for (int i = 0; i < 9; ++i) ev[i] = std::max(ev[i], 0.0);
+  hess = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+}
+
+struct Objective {
+  const TetData& data;
+  const ReducedMap& map;
+  std::vector<double> weight;  // target volume fractions
+
+  double value(const std::vector<double>& x, double eps) const {
+    double e = 0;
+    for (int t = 0; t < data.n_tets(); ++t) e += weight[t] * energy_of(jacobian(data, t, x), eps);
+    return e;
+  }
+};
+
+}  // namespace
+
+BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<double>& y,
+                        const InjectivityOptions& options, const Logger& log) {
+  const int nt = data.n_tets();
+  const int n = map.n_active();
+  Objective obj{data, map, std::vector<double>(nt)};
+  double total = 0;
+  for (int t = 0; t < nt; ++t) total += data.target_volume[t];
+  for (int t = 0; t < nt; ++t) obj.weight[t] = data.target_volume[t] / total;
+
+  BarrierOutcome out;
+  std::vector<double> x;
+  map.eval(y, x);
+  auto min_det = [&](const std::vector<double>& xv) {
+    double m = std::numeric_limits<double>::infinity();
+    for (int t = 0; t < nt; ++t) {
+      const double d = jacobian(data, t, xv).determinant();
+      m = std::isfinite(d) ? std::min(m, d) : -std::numeric_limits<double>::infinity();
+    }
+    return m;
+  };
+  out.min_det = min_det(x);
+  if (n == 0) return out;
+
+  SpdSolver solver;
+  bool analyzed = false;
+  double e0 = 1e-3;
+  int valid_since = -1;
+  double prev_energy = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(static_cast<std::size_t>(nt) * 144 + n);
+
+  for (int outer = 0; outer < options.barrier_outer_iterations; ++outer) {
+    const double dmin = out.min_det;
+    const bool valid = dmin > options.min_relative_det;
+    if (valid && valid_since < 0) valid_since = outer;
+    const double eps = dmin > 0 ? e0 : std::sqrt(e0 * e0 + 0.04 * dmin * dmin);
+    const double e_start = obj.value(x, eps);
+    if (valid && (std::fabs(prev_energy - e_start) < 1e-5 * std::fabs(e_start) ||
+                  outer >= valid_since + 5)) {
+      break;
+    }
+    prev_energy = e_start;
+    double energy = e_start;
+    for (int step = 0; step < options.barrier_newton_steps; ++step) {
+      // Assemble the reduced gradient and projected Hessian.
+      trip.clear();
+      Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+      for (int i = 0; i < n; ++i) trip.emplace_back(i, i, 0.0);
+      for (int t = 0; t < nt; ++t) {
+        const Eigen::Matrix3d j = jacobian(data, t, x);
+        Vec9 gj;
+        Mat9 hj;
+        derivatives(j, eps, gj, hj);
+        Eigen::Matrix<double, 9, 12> b = Eigen::Matrix<double, 9, 12>::Zero();
+        for (int i = 0; i < 4; ++i)
+          for (int k = 0; k < 3; ++k)
+            for (int l = 0; l < 3; ++l) b(3 * k + l, 3 * i + k) = data.jac[t][3 * i + l];
+        const Vec12 gx = obj.weight[t] * (b.transpose() * gj);
+        const Mat12 hx = obj.weight[t] * (b.transpose() * hj * b);
+        const auto& var = data.var[t];
+        for (int a = 0; a < 12; ++a) {
+          for (std::size_t p = map.begin(var[a]); p < map.end(var[a]); ++p) {
+            g[map.index(p)] += map.coef(p) * gx[a];
+            for (int c = 0; c < 12; ++c)
+              for (std::size_t q = map.begin(var[c]); q < map.end(var[c]); ++q)
+                trip.emplace_back(map.index(p), map.index(q), map.coef(p) * map.coef(q) * hx(a, c));
+          }
+        }
+      }
+      SpMat h(n, n);
+      h.setFromTriplets(trip.begin(), trip.end());
+      double trace = 0;
+      for (int i = 0; i < n; ++i) trace += h.coeff(i, i);
+      double lambda = 1e-9 * trace / n + 1e-300;
+      Eigen::VectorXd dir;
+      for (int attempt = 0; attempt < 6; ++attempt) {
+        SpMat hl = h;
+        for (int i = 0; i < n; ++i) hl.coeffRef(i, i) += lambda;
+        if (solver.factorize(hl, !analyzed)) {
+          analyzed = true;
+          dir = solver.solve(-g);
+          if (dir.allFinite()) break;
+        }
+        analyzed = true;
+        dir.resize(0);
+        lambda *= 100;
+      }
+      if (dir.size() == 0) break;
+      const double slope = g.dot(dir);
+      if (!(slope < 0) || -slope < 1e-14 * std::fabs(energy)) break;
+      // Backtracking line search; once all tets are positive they stay positive.
+      const bool keep_positive = out.min_det > 0;
+      double alpha = 1;
+      bool accepted = false;
+      std::vector<double> yt(n), xt;
+      for (int ls = 0; ls < 40 && !accepted; ++ls, alpha *= 0.5) {
+        for (int i = 0; i < n; ++i) yt[i] = y[i] + alpha * dir[i];
+        map.eval(yt, xt);
+        if (keep_positive && !(min_det(xt) > 0)) continue;
+        const double et = obj.value(xt, eps);
+        if (std::isfinite(et) && et <= energy + 1e-4 * alpha * slope) {
+          accepted = true;
+          y = yt;
+          x = xt;
+          energy = et;
+        }
+      }
+      ++out.iterations;
+      out.min_det = min_det(x);
+      if (!accepted) break;
+    }
+    log.verbose("igm: barrier outer " + std::to_string(outer) + ": eps " + std::to_string(eps) +
+                ", energy " + std::to_string(energy) + ", min det " + std::to_string(out.min_det));
+    if (outer % 10 == 9) e0 = std::max(e0 / 2, 1e-8);
+  }
+  return out;
+}
+
+}  // namespace hexquant::igm

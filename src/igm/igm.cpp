@@ -1,0 +1,366 @@
+// SPDX-License-Identifier: MIT
+// Entry points of the igm stage: the quantized integer-grid map (paper Sec. 6), the rounding
+// baseline (reparam.md §7), and the exact recovery shared by both (§5.4).
+#include "igm/igm.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/predicates.h"
+#include "igm/numeric.h"
+#include "igm/system.h"
+
+namespace hexquant {
+
+double scale_for_hex_count(double target_hexes, double parametric_volume) {
+  if (!(target_hexes > 0) || !(parametric_volume > 0)) return 0;
+  return std::cbrt(target_hexes / parametric_volume);
+}
+
+namespace igm {
+namespace {
+
+struct Timer {
+  std::vector<StageTime>& stages;
+  Stopwatch sw;
+  void lap(const std::string& name) {
+    stages.push_back({name, sw.seconds()});
+    sw.reset();
+  }
+};
+
+void fill_system_stats(const IgmSystem& sys, IgmReport& r) {
+  r.scale = sys.scale;
+  r.regions = sys.cut.n_regions();
+  r.cut_faces = static_cast<int>(sys.cut.cut_transition.size());
+  r.cut_pieces = sys.cut.n_pieces();
+  r.variables = sys.n_vars;
+  r.constraint_rows = sys.rows;
+  r.redundant_rows = sys.redundant_rows;
+  r.free_variables = sys.n_free();
+  r.max_constraint_residual = sys.max_path_residual;
+}
+
+std::vector<double> reference_z(const IgmSystem& sys) {
+  std::vector<double> z(sys.n_free());
+  for (int j = 0; j < sys.n_free(); ++j) z[j] = sys.reference[sys.var_of_z[j]];
+  return z;
+}
+
+// Solves the weighted quadratic problem with stiffening (§6.1) for a fixed integer assignment;
+// keeps the solution with the fewest inverted tets.
+struct StiffenOutcome {
+  std::vector<double> y;
+  int inverted_first = 0, inverted_best = 0, iterations = 0;
+};
+
+Result<StiffenOutcome> solve_stiffened(const TetData& data, const ReducedMap& map,
+                                       const std::vector<double>& y_ref,
+                                       const InjectivityOptions& opt, const Logger& log) {
+  QuadraticProblem qp(data, map, y_ref);
+  std::vector<double> w(data.n_tets(), 1.0), y, x;
+  StiffenOutcome best;
+  best.inverted_best = std::numeric_limits<int>::max();
+  for (int it = 0; it <= opt.stiffening_iterations; ++it) {
+    qp.assemble(w);
+    if (!qp.solve({}, {}, y)) {
+      if (it == 0) return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
+      break;
+    }
+    map.eval(y, x);
+    const std::vector<double> dets = relative_dets(data, x);
+    const int bad = count_inverted(dets, opt.min_relative_det);
+    if (it == 0) best.inverted_first = bad;
+    if (bad < best.inverted_best) {
+      best.inverted_best = bad;
+      best.y = y;
+    }
+    log.verbose("igm: stiffening iteration " + std::to_string(it) + ": " + std::to_string(bad) +
+                " tets inverted");
+    if (bad == 0 || it == opt.stiffening_iterations) break;
+    stiffen(data, x, dets, opt, w);
+    best.iterations = it + 1;
+  }
+  return best;
+}
+
+// Snaps z to a dyadic grid (so the map is exactly representable in doubles, §5.4), recovers
+// X = P z + q exactly, writes the charts and runs the exact checks.
+Result<IgmResult> finish(const ParamMesh& pm, const IgmSystem& sys, const TetData& data,
+                         std::vector<double> z, IgmReport report, const IgmCheckOptions& check,
+                         std::vector<StageTime>& stages) {
+  Stopwatch sw;
+  double zmax = 1;
+  for (double v : z) {
+    if (!std::isfinite(v)) return make_error(ErrorCode::StageFailed, "igm: the solver produced a non-finite value");
+    zmax = std::max(zmax, std::fabs(v));
+  }
+  const double grid = std::ldexp(1.0, std::ilogb(zmax) + 1 - 40);
+  std::vector<Rational> zq(z.size());
+  for (std::size_t j = 0; j < z.size(); ++j) zq[j] = Rational(std::nearbyint(z[j] / grid) * grid);
+
+  std::vector<Rational> x(sys.n_vars);
+  for (int v = 0; v < sys.n_vars; ++v) {
+    if (!sys.elim.is_eliminated(v)) {
+      x[v] = zq[sys.z_of_var[v]];
+      continue;
+    }
+    const LinearExpr& e = sys.elim.expression(v);
+    Rational s = e.constant;
+    for (const Term& t : e.terms) s += t.coef * zq[sys.z_of_var[t.var]];
+    x[v] = s;
+  }
+  for (int v = 0; v < sys.n_vars; ++v)
+    if (sys.integer_var[v] && x[v].get_den() != 1) ++report.non_integer_dependents;
+
+  IgmResult result{pm, {}};
+  ParamMesh& out = result.map;
+  const TetMesh& m = pm.mesh;
+  out.source = pm.source + " (integer-grid map)";
+  out.rational_tokens = true;
+  out.has_walls = false;
+  std::fill(out.wall_face.begin(), out.wall_face.end(), 0);
+  std::fill(out.wall_distance.begin(), out.wall_distance.end(), 0.0);
+  report.double_exact = true;
+  for (int t = 0; t < m.n_tets(); ++t) {
+    const Rotation back = sys.cut.rotation(t).inverse();
+    for (int i = 0; i < 4; ++i) {
+      const int r = sys.cut.region(t, i);
+      const Vec3Q w(x[sys.region_var(r, 0)], x[sys.region_var(r, 1)], x[sys.region_var(r, 2)]);
+      Vec3Q u = back.apply(w);
+      const std::size_t c = 4 * static_cast<std::size_t>(t) + i;
+      out.chart_d[c] = to_double(u);
+      for (int k = 0; k < 3; ++k)
+        report.double_exact = report.double_exact && Rational(out.chart_d[c][k]) == u[k];
+      out.chart[c] = std::move(u);
+    }
+  }
+
+  const ParamAnalysis pa_out = analyze(out);
+  report.check = check_integer_grid_map(out, pa_out, check);
+  report.valid_igm = report.check.valid;
+  report.inverted_tets = report.check.inverted_tets + report.check.degenerate_tets;
+  report.volume = report.check.volume;
+  {
+    const Rational half(1, 2);
+    mpz_class fl;
+    const Rational shifted = report.volume + half;
+    mpz_fdiv_q(fl.get_mpz_t(), shifted.get_num_mpz_t(), shifted.get_den_mpz_t());
+    report.hexes = fl.fits_slong_p() ? fl.get_si() : 0;
+  }
+  double min_det = std::numeric_limits<double>::infinity(), sum_det = 0;
+  for (int t = 0; t < m.n_tets(); ++t) {
+    const Rational d = det3(out.param(t, 0), out.param(t, 1), out.param(t, 2), out.param(t, 3));
+    const double rel = d.get_d() / (6.0 * data.target_volume[t]);
+    min_det = std::min(min_det, rel);
+    sum_det += rel;
+  }
+  report.min_det = m.n_tets() > 0 ? min_det : 0;
+  report.mean_det = m.n_tets() > 0 ? sum_det / m.n_tets() : 0;
+  {
+    std::vector<double> xd(sys.n_region_vars);
+    for (int v = 0; v < sys.n_region_vars; ++v) xd[v] = x[v].get_d();
+    report.energy = relative_energy(data, xd);
+  }
+  stages.push_back({"recovery+check", sw.seconds()});
+  report.stages = stages;
+  result.report = std::move(report);
+  return result;
+}
+
+}  // namespace
+}  // namespace igm
+
+Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnalysis& pa,
+                                           const PathConstraintSet& constraints,
+                                           const IgmOptions& options) {
+  using namespace igm;
+  Stopwatch total;
+  IgmReport report;
+  std::vector<StageTime> stages;
+  Timer timer{stages, {}};
+  const double scale = options.scale > 0 ? options.scale : constraints.scale;
+  const Logger& log = options.logger;
+  auto sys = build_system(pm, pa, Mode::Quantized, &constraints, scale, log);
+  if (!sys) return sys.error();
+  fill_system_stats(*sys, report);
+  for (char c : sys->integer_var) report.integer_unknowns += c;
+  if (sys->max_path_residual > 2.0) {
+    log.info("igm: warning: a path constraint differs from the scaled input by " +
+             std::to_string(sys->max_path_residual) +
+             " grid units (wrong scale, offset chart or transition direction?)");
+  }
+  const TetData data = build_tet_data(pm, *sys);
+  timer.lap("constraints");
+
+  const ReducedMap map(*sys, {}, {});
+  const std::vector<double> y_ref = map.restrict(reference_z(*sys));
+  auto st = solve_stiffened(data, map, y_ref, options.injectivity, log);
+  if (!st) return st.error();
+  timer.lap("solve+stiffening");
+  report.inverted_tets_before = st->inverted_first;
+  report.stiffening_iterations = st->iterations;
+  std::vector<double> y = std::move(st->y);
+  if (options.injectivity.barrier && (st->inverted_best > 0 || options.injectivity.improve_valid)) {
+    const BarrierOutcome b = untangle(data, map, y, options.injectivity, log);
+    report.barrier_iterations = b.iterations;
+    timer.lap("barrier");
+  }
+  log.info("igm: " + std::to_string(report.inverted_tets_before) + " tets inverted after the "
+           "solve, " + std::to_string(st->inverted_best) + " after stiffening");
+  auto res = finish(pm, *sys, data, map.expand(y), std::move(report), options.check, stages);
+  if (res) res->report.seconds = total.seconds();
+  return res;
+}
+
+Result<IgmResult> compute_rounding_igm(const ParamMesh& pm, const ParamAnalysis& pa,
+                                       const RoundingOptions& options) {
+  using namespace igm;
+  Stopwatch total;
+  IgmReport report;
+  std::vector<StageTime> stages;
+  Timer timer{stages, {}};
+  const Logger& log = options.logger;
+  auto sys = build_system(pm, pa, Mode::Rounding, nullptr, options.scale, log);
+  if (!sys) return sys.error();
+  fill_system_stats(*sys, report);
+  const TetData data = build_tet_data(pm, *sys);
+  timer.lap("constraints");
+
+  // Free integer unknowns after the structural elimination: these are rounded.
+  const ReducedMap full(*sys, {}, {});
+  const int n = full.n_active();
+  const std::vector<double> y_ref = full.restrict(reference_z(*sys));
+  std::vector<int> ints;
+  for (int a = 0; a < n; ++a)
+    if (sys->integer_var[sys->var_of_z[full.z_of_active(a)]]) ints.push_back(a);
+  report.integer_unknowns = static_cast<int>(ints.size());
+
+  const InjectivityOptions& inj = options.injectivity;
+  QuadraticProblem qp(data, full, y_ref);
+  std::vector<double> w(data.n_tets(), 1.0), y, x;
+  std::vector<char> held(n, 0);
+  std::vector<double> value(n, 0.0);
+  std::vector<double> best_y;
+  std::vector<char> best_held;
+  std::vector<double> best_value;
+  int best_bad = std::numeric_limits<int>::max();
+  double rounding_seconds = 0;
+
+  // One mixed-integer solve with the current weights: greedy multiple rounding (§7.2).
+  auto round_all = [&]() -> bool {
+    Stopwatch sw;
+    std::fill(held.begin(), held.end(), 0);
+    if (!qp.solve(held, value, y)) return false;  // relaxed solution
+    int batches = 0;
+    std::vector<std::pair<double, int>> order;
+    std::size_t done = 0;
+    while (done < ints.size()) {
+      order.clear();
+      for (int a : ints)
+        if (!held[a]) order.push_back({std::fabs(y[a] - std::nearbyint(y[a])), a});
+      std::sort(order.begin(), order.end());
+      double sum = 0;
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        if (i > 0 && sum + order[i].first > options.batch_residue) break;
+        sum += order[i].first;
+        const int a = order[i].second;
+        held[a] = 1;
+        value[a] = std::nearbyint(y[a]);
+        ++done;
+      }
+      ++batches;
+      bool ok = false;
+      if (!options.full_resolve && done < ints.size())
+        ok = qp.solve_cg(held, value, y, options.cg_iterations, options.cg_tolerance);
+      if (!ok && !qp.solve(held, value, y)) return false;
+    }
+    if (!options.full_resolve && !qp.solve(held, value, y)) return false;  // final full solve
+    report.rounding_batches = batches;
+    rounding_seconds += sw.seconds();
+    return true;
+  };
+
+  for (int it = 0; it <= inj.stiffening_iterations; ++it) {
+    qp.assemble(w);
+    if (it == 0 || options.stiffen_around_rounding) {
+      if (!round_all()) return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
+    } else if (!qp.solve(held, value, y)) {
+      break;
+    }
+    full.eval(y, x);
+    const std::vector<double> dets = relative_dets(data, x);
+    const int bad = count_inverted(dets, inj.min_relative_det);
+    if (it == 0) report.inverted_tets_before = bad;
+    if (bad < best_bad) {
+      best_bad = bad;
+      best_y = y;
+      best_held = held;
+      best_value = value;
+    }
+    log.verbose("igm: rounding/stiffening iteration " + std::to_string(it) + ": " +
+                std::to_string(bad) + " tets inverted");
+    if (bad == 0 || it == inj.stiffening_iterations) break;
+    stiffen(data, x, dets, inj, w);
+    report.stiffening_iterations = it + 1;
+  }
+  stages.push_back({"rounding", rounding_seconds});
+  stages.push_back({"stiffening", std::max(0.0, timer.sw.seconds() - rounding_seconds)});
+  timer.sw.reset();
+  log.info("igm: rounded " + std::to_string(ints.size()) + " integers in " +
+           std::to_string(report.rounding_batches) + " batches; " +
+           std::to_string(report.inverted_tets_before) + " tets inverted after rounding, " +
+           std::to_string(best_bad) + " after stiffening");
+
+  // Barrier with every integer fixed.
+  std::vector<char> fixed_z(sys->n_free(), 0);
+  std::vector<double> z_full = full.expand(best_y);
+  for (int a : ints) {
+    fixed_z[full.z_of_active(a)] = 1;
+    z_full[full.z_of_active(a)] = best_value[a];
+  }
+  if (inj.barrier && (best_bad > 0 || inj.improve_valid)) {
+    const ReducedMap cont(*sys, fixed_z, z_full);
+    std::vector<double> yc = cont.restrict(z_full);
+    const BarrierOutcome b = untangle(data, cont, yc, inj, log);
+    report.barrier_iterations = b.iterations;
+    z_full = cont.expand(yc);
+    timer.lap("barrier");
+  }
+  auto res = finish(pm, *sys, data, std::move(z_full), std::move(report), options.check, stages);
+  if (res) res->report.seconds = total.seconds();
+  return res;
+}
+
+CoarsestSearch find_coarsest_valid(const std::function<Result<bool>(double)>& valid_at, double lo,
+                                   double hi, double rel_tolerance, int max_evaluations) {
+  CoarsestSearch s;
+  auto probe = [&](double n) {
+    const Result<bool> r = valid_at(n);
+    const bool ok = r.ok() && r.value();
+    s.probes.push_back({n, ok});
+    ++s.evaluations;
+    return ok;
+  };
+  if (!(lo > 0) || !(hi >= lo)) return s;
+  if (!probe(hi)) return s;
+  s.hexes = hi;
+  if (probe(lo)) {
+    s.hexes = lo;
+    return s;
+  }
+  while (hi / lo > 1 + rel_tolerance && s.evaluations < max_evaluations) {
+    const double mid = std::sqrt(lo * hi);
+    if (probe(mid)) {
+      hi = mid;
+      s.hexes = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  return s;
+}
+
+}  // namespace hexquant

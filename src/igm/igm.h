@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: MIT
+// Stage: the integer-grid map (paper Sec. 3.2 Def. 3, Sec. 6; ../shared/docs/reparam.md).
+//
+// Requires: an exactly seamless ParamMesh whose tets are all positively oriented, with aligned
+//   boundary faces and singular edges (ParamAnalysis), and a scale s. For the quantized map
+//   additionally a PathConstraintSet (quantize/path_constraint.h, eq. 13).
+// Produces: IgmResult = a new ParamMesh with exact rational charts (the integer-grid map: the
+//   input's rotations, exact integer transition translations, boundary and singular parameters,
+//   every path constraint exact) and a report (inverted tets before/after the injectivity repair,
+//   min/mean normalized det J, hex count, the exact verdict of check_integer_grid_map).
+//
+// Method: unknowns per vertex copy of the cut mesh M^c plus one translation per cut piece; the
+// energy sum_t w_t vol_t ||J_t - s J_t^in||^2 (reparam.md §3.2) subject to the linear constraints,
+// which are eliminated exactly over the rationals (X = P z + q, §5.1), so every constraint holds
+// exactly whatever z is; z is solved in doubles (CHOLMOD) and X recovered exactly (§5.4). Local
+// injectivity: adaptive stiffening (§6.1), then the foldover-free barrier of Garanzha et al. 2021
+// in the reduced variables z (§6.2, projected Newton), then an exact orientation check.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/rational.h"
+#include "param/param.h"
+#include "quantize/path_constraint.h"
+
+namespace hexquant {
+
+/// The one place where a target hex count becomes a scale: s = cbrt(N / V_param), with V_param
+/// the parametric volume of the input seamless map (the QGP3D convention; reparam.md §1).
+double scale_for_hex_count(double target_hexes, double parametric_volume);
+
+// ---------------------------------------------------------------------------------------------
+// Checker (Def. 3)
+
+struct IgmCheckOptions {
+  /// Also require feature faces on integer planes, feature edges on integer lines and feature
+  /// vertices on integer points (when the mesh has feature marks).
+  bool check_features = true;
+};
+
+/// Verdict of check_integer_grid_map. Every count is decided exactly.
+struct IgmCheck {
+  bool valid = false;
+  int non_seamless_faces = 0;             // no Oct rotation + translation transition
+  int non_integer_transitions = 0;        // faces whose translation is not in Z^3
+  int unaligned_boundary_faces = 0;
+  int non_integer_boundary_faces = 0;     // aligned, but the constant coordinate is not an integer
+  int unaligned_singular_edges = 0;
+  int non_integer_singular_edges = 0;     // a coordinate across the edge is not an integer
+  int undecided_edges = 0;                // singularity undecidable (inverted tets around it)
+  int inverted_tets = 0, degenerate_tets = 0;  // det J <= 0 (parametric)
+  int unaligned_feature_elements = 0, non_integer_feature_elements = 0;
+  Rational volume;     // exact parametric volume (= number of hexes of a valid IGM)
+  std::string reason;  // first violated condition, with an element id ("" if valid)
+};
+
+IgmCheck check_integer_grid_map(const ParamMesh& pm, const ParamAnalysis& pa,
+                                const IgmCheckOptions& options = {});
+
+// ---------------------------------------------------------------------------------------------
+// Options
+
+enum class StiffeningRule {
+  /// w_t *= factor for every inverted tet (AlgoHex: factor 4), capped at max_weight.
+  Multiplicative,
+  /// Additive, distortion driven (MIQ-style): w_t += min(1, ||J_t M_t^-1 - I||_F^2) for inverted
+  /// tets. An approximation of the rule of Bommes et al. 2009 / Jiang et al. 2014, not a copy.
+  Distortion,
+};
+
+struct InjectivityOptions {
+  /// Stiffening iterations (paper Sec. 7.2: Jiang et al. 2014 Sec. 6 with the limit raised from
+  /// 5 to 30). 0 disables stiffening (one plain solve).
+  int stiffening_iterations = 30;
+  StiffeningRule rule = StiffeningRule::Multiplicative;
+  double stiffening_factor = 4.0;
+  double max_weight = 1e8;
+  /// Run the foldover-free barrier (Garanzha et al. 2021) when tets remain inverted.
+  bool barrier = true;
+  /// Also run it on maps that are already injective (quality improvement).
+  bool improve_valid = false;
+  int barrier_outer_iterations = 60;
+  int barrier_newton_steps = 8;  // projected Newton steps per outer iteration
+  /// Target margin: tets count as inverted while det(J_t M_t^-1) <= this (reparam.md §9).
+  double min_relative_det = 1e-6;
+};
+
+struct IgmOptions {
+  /// s of the energy target s J^in; 0 = use constraints.scale.
+  double scale = 0;
+  InjectivityOptions injectivity;
+  IgmCheckOptions check;
+  Logger logger;
+};
+
+/// The classical baseline (reparam.md §7): relaxed seamless map at scale s, greedy incremental
+/// rounding of the integer unknowns with re-solves in between (CoMISo "multiple rounding" batch
+/// rule), stiffening around the whole mixed-integer solve, then the same barrier step.
+struct RoundingOptions {
+  double scale = 1.0;
+  /// Batch rule: take unrounded integers by increasing residue |x - round(x)| while the sum of
+  /// residues stays <= this (at least one per batch). 0 = strictly one at a time (Li et al. 2012).
+  double batch_residue = 0.5;
+  /// After each batch: true = full sparse Cholesky re-solve (exact interleaved optimization);
+  /// false = CoMISo/AlgoHex update (conjugate gradients, falling back to a full solve only if
+  /// they do not reach cg_tolerance within cg_iterations).
+  bool full_resolve = true;
+  int cg_iterations = 20;
+  double cg_tolerance = 1e-3;
+  /// Re-round in every stiffening iteration (AlgoHex, paper Sec. 7.2); false = round once and
+  /// stiffen with the integers fixed.
+  bool stiffen_around_rounding = true;
+  InjectivityOptions injectivity;
+  IgmCheckOptions check;
+  Logger logger;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Result
+
+struct StageTime {
+  std::string name;
+  double seconds = 0;
+};
+
+struct IgmReport {
+  double scale = 0;
+  // Problem size.
+  int regions = 0, cut_faces = 0, cut_pieces = 0, variables = 0, constraint_rows = 0;
+  int redundant_rows = 0, free_variables = 0;
+  /// Integer unknowns: determined by the path constraints (quantized) or rounded (baseline).
+  int integer_unknowns = 0;
+  int rounding_batches = 0;   // baseline: batches in the final mixed-integer solve
+  int non_integer_dependents = 0;  // baseline: integer quantities left fractional by elimination
+  double max_constraint_residual = 0;  // |offset - L(s u^in)| over path rows (sanity check §4.4)
+  // Injectivity.
+  int inverted_tets_before = 0;  // after the first solve, before any repair (det <= margin)
+  int inverted_tets = 0;         // final, exact: det J_t <= 0
+  int stiffening_iterations = 0, barrier_iterations = 0;
+  double min_det = 0, mean_det = 0;  // det(J_t M_t^-1), M_t = s J_t^in (1 = volume kept)
+  double energy = 0;                 // sum_t vol_t ||J_t - M_t||^2 / sum_t vol_t ||M_t||^2
+  // Output.
+  Rational volume;          // exact parametric volume of the map
+  std::int64_t hexes = 0;   // volume rounded to the nearest integer (exact count if valid)
+  bool double_exact = false;  // every parameter is exactly a double
+  IgmCheck check;
+  bool valid_igm = false;
+  std::vector<StageTime> stages;
+  double seconds = 0;
+};
+
+struct IgmResult {
+  ParamMesh map;
+  IgmReport report;
+};
+
+/// Integer-grid map from quantization path constraints (paper Sec. 6.1). Fails with InvalidInput
+/// for unusable input (not exactly seamless, inverted, unaligned) or malformed constraints, and
+/// with StageFailed if the constraints are inconsistent or leave integer unknowns free (§4.6);
+/// otherwise returns the map with its exact verdict (report.valid_igm).
+Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnalysis& pa,
+                                           const PathConstraintSet& constraints,
+                                           const IgmOptions& options = {});
+
+/// The rounding baseline at scale options.scale (see RoundingOptions).
+Result<IgmResult> compute_rounding_igm(const ParamMesh& pm, const ParamAnalysis& pa,
+                                       const RoundingOptions& options = {});
+
+// ---------------------------------------------------------------------------------------------
+// Path constraints: validation, residuals, and the text format
+//
+// File format (version 1), whitespace separated, '#' starts a comment running to the end of the
+// line:
+//   hexquant-path-constraints 1
+//   hexes <int>                         quantized parametric volume (0 if unknown)
+//   scale <double>                      s of the quantization objective
+//   root <vertex> <tet>                 pinned to the origin in the chart of <tet>
+//   constraints <K>
+//   K lines:  <vertex_from> <tet_from> <vertex_to> <tet_to> <ox> <oy> <oz> <m> <h_1> ... <h_m>
+// Offsets are integers in the chart of tet_to; "*" leaves that component unconstrained. h_i are
+// the m crossed half-faces (2 * face + side) from tet_from to tet_to (m = 0 if they coincide).
+
+/// Checks indices and path continuity; errors name the constraint.
+Result<bool> validate_path_constraints(const ParamMesh& pm, const PathConstraintSet& constraints);
+
+/// Per constraint: u(tet_to, v_to) - tau(u(tet_from, v_from)) - offset, exactly, with tau
+/// composed from the transitions of pa (unconstrained components are 0). On an integer-grid map
+/// built from these constraints every residual is zero.
+std::vector<Vec3Q> path_constraint_residuals(const ParamMesh& pm, const ParamAnalysis& pa,
+                                             const PathConstraintSet& constraints);
+
+Result<PathConstraintSet> parse_path_constraints(std::string_view text, const std::string& name);
+Result<PathConstraintSet> read_path_constraints(const std::string& path);
+std::string format_path_constraints(const PathConstraintSet& constraints);
+/// Atomic write.
+Result<bool> write_path_constraints(const std::string& path, const PathConstraintSet& constraints);
+
+// ---------------------------------------------------------------------------------------------
+// Coarsest valid resolution (paper Table 2): binary search over the target hex count N.
+
+struct CoarsestSearch {
+  double hexes = 0;     // smallest target found valid (0 if none in range)
+  int evaluations = 0;
+  std::vector<std::pair<double, bool>> probes;  // (target, valid) in evaluation order
+};
+
+/// Binary search (in log N) for the smallest target in [lo, hi] where `valid_at` returns true,
+/// assuming validity is monotone in N; stops when hi / lo < 1 + rel_tolerance. `valid_at` errors
+/// count as invalid.
+CoarsestSearch find_coarsest_valid(const std::function<Result<bool>(double)>& valid_at, double lo,
+                                   double hi, double rel_tolerance = 0.05, int max_evaluations = 24);
+
+}  // namespace hexquant

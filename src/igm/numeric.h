@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: MIT
+// Floating-point side of the integer-grid map: per-tet energy data, the reduced map z -> X, the
+// weighted quadratic solve (reparam.md §3.2, §5), adaptive stiffening (§6.1) and the
+// foldover-free barrier (§6.2). Internal to the igm stage. Exactness never depends on this
+// file: whatever z is, X = P z + q satisfies every constraint exactly.
+#pragma once
+
+#include <Eigen/Sparse>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "core/log.h"
+#include "igm/igm.h"
+#include "igm/system.h"
+
+namespace hexquant::igm {
+
+using SpMat = Eigen::SparseMatrix<double>;
+
+/// Per-tet constants of the energies, in the working charts.
+struct TetData {
+  std::vector<std::array<int, 12>> var;      // region variable of (corner i, coordinate k) at 3i+k
+  std::vector<std::array<double, 16>> stiffness;  // vol_t * [g_i . g_j] (P1 stiffness, 3D)
+  std::vector<double> volume;                // 3D volume (0 for excluded degenerate tets)
+  std::vector<std::array<double, 12>> jac;   // b_i: J_t M_t^-1 = sum_i X_i b_i^T
+  std::vector<double> target_volume;         // s^3 * parametric volume of the input tet
+  std::vector<double> target;                // per region variable: the scaled input value
+  int n_tets() const { return static_cast<int>(var.size()); }
+};
+TetData build_tet_data(const ParamMesh& pm, const IgmSystem& sys);
+
+/// X = L y + c for the region variables, with y the active (not fixed) free variables.
+class ReducedMap {
+ public:
+  /// fixed_z / z_value: free variables held constant (rounded integers); may be empty.
+  ReducedMap(const IgmSystem& sys, const std::vector<char>& fixed_z, const std::vector<double>& z_value);
+  int n_active() const { return static_cast<int>(z_of_active_.size()); }
+  int z_of_active(int a) const { return z_of_active_[a]; }
+  int active_of_z(int z) const { return active_of_z_[z]; }
+  std::size_t begin(int var) const { return offset_[var]; }
+  std::size_t end(int var) const { return offset_[var + 1]; }
+  int index(std::size_t k) const { return index_[k]; }
+  double coef(std::size_t k) const { return coef_[k]; }
+  double constant(int var) const { return constant_[var]; }
+  /// Region variable values for active values y.
+  void eval(const std::vector<double>& y, std::vector<double>& x) const;
+  /// Active values from full free-variable values z.
+  std::vector<double> restrict(const std::vector<double>& z) const;
+  /// Full free-variable values: active ones from y, fixed ones from the construction.
+  std::vector<double> expand(const std::vector<double>& y) const;
+
+ private:
+  std::vector<std::size_t> offset_;
+  std::vector<int> index_;
+  std::vector<double> coef_, constant_;
+  std::vector<int> z_of_active_, active_of_z_;
+  std::vector<double> z_fixed_;
+};
+
+/// Sparse symmetric positive definite solves with CHOLMOD (supernodal LL^T); the symbolic
+/// analysis is done once per pattern.
+class SpdSolver {
+ public:
+  SpdSolver();
+  ~SpdSolver();
+  /// Factorizes A (same pattern as the previous call unless `new_pattern`). False on failure.
+  bool factorize(const SpMat& a, bool new_pattern);
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Weighted quadratic energy sum_t w_t vol_t ||J_t - M_t||^2 in the active variables, plus a
+/// tiny Tikhonov term toward the scaled input that fixes the translation gauge when nothing else
+/// does (rounding baseline) and is negligible otherwise.
+class QuadraticProblem {
+ public:
+  QuadraticProblem(const TetData& data, const ReducedMap& map, std::vector<double> y_ref);
+  /// Assembles H and b for tet weights w (pattern independent of w).
+  void assemble(const std::vector<double>& w);
+  /// Minimizer with the listed active variables held at `value` (Dirichlet rows). Returns false
+  /// if the factorization fails.
+  bool solve(const std::vector<char>& held, const std::vector<double>& value,
+             std::vector<double>& y);
+  /// Conjugate gradients from y on the same held system; true if converged to `tolerance`.
+  bool solve_cg(const std::vector<char>& held, const std::vector<double>& value,
+                std::vector<double>& y, int iterations, double tolerance);
+  int n() const { return static_cast<int>(y_ref_.size()); }
+
+ private:
+  void held_system(const std::vector<char>& held, const std::vector<double>& value);
+  const TetData& data_;
+  const ReducedMap& map_;
+  std::vector<double> y_ref_;
+  SpMat h_, a_;
+  Eigen::VectorXd b_, rhs_;
+  SpdSolver solver_;
+  bool analyzed_ = false;
+};
+
+/// Relative determinants det(J_t M_t^-1) of the map with region values x.
+std::vector<double> relative_dets(const TetData& data, const std::vector<double>& x);
+/// Tets with relative det <= margin (or not finite).
+int count_inverted(const std::vector<double>& dets, double margin);
+/// sum_t vol_t ||J_t - M_t||^2 / sum_t vol_t ||M_t||^2 (unweighted).
+double relative_energy(const TetData& data, const std::vector<double>& x);
+
+/// Stiffening weight update (§6.1) for the tets with dets <= margin. Returns the number updated.
+int stiffen(const TetData& data, const std::vector<double>& x, const std::vector<double>& dets,
+            const InjectivityOptions& options, std::vector<double>& w);
+
+struct BarrierOutcome {
+  int iterations = 0;
+  double min_det = 0;
+};
+/// Foldover-free untangling (Garanzha et al. 2021, reparam.md §6.2) by projected Newton in the
+/// active variables, starting from y.
+BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<double>& y,
+                        const InjectivityOptions& options, const Logger& log);
+
+}  // namespace hexquant::igm
