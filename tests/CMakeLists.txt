@@ -26,4 +26,5 @@ hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp DEPS hexqua
 hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
   DEPS hexquant::param)
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
-hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp DEPS hexquant::igm)
+hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/test_elimination.cpp
+  igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp DEPS hexquant::igm)

@@ -101,125 +101,113 @@ void derivatives(const Eigen::Matrix3d& j, double eps, Vec9& grad, Mat9& hess) {
   hess = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
 }
 
-struct Objective {
-  const TetData& data;
-  const ReducedMap& map;
-  std::vector<double> weight;  // target volume fractions
-
-  double value(const std::vector<double>& x, double eps) const {
-    double e = 0;
-    for (int t = 0; t < data.n_tets(); ++t) e += weight[t] * energy_of(jacobian(data, t, x), eps);
-    return e;
-  }
-};
-
 }  // namespace
 
 BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<double>& y,
                         const InjectivityOptions& options, const Logger& log) {
   const int nt = data.n_tets();
   const int n = map.n_active();
-  Objective obj{data, map, std::vector<double>(nt)};
+  std::vector<double> weight(nt);
   double total = 0;
   for (int t = 0; t < nt; ++t) total += data.target_volume[t];
-  for (int t = 0; t < nt; ++t) obj.weight[t] = data.target_volume[t] / total;
+  for (int t = 0; t < nt; ++t) weight[t] = data.target_volume[t] / total;
+  // Tets whose corners do not depend on any active variable cannot move: they are left out of
+  // the stopping test (a forced inversion is reported by the exact check, not chased here).
+  std::vector<char> forced(nt, 1);
+  for (int t = 0; t < nt; ++t)
+    for (int v : data.var[t])
+      if (map.begin(v) != map.end(v)) forced[t] = 0;
 
-  BarrierOutcome out;
-  std::vector<double> x;
-  map.eval(y, x);
-  auto min_det = [&](const std::vector<double>& xv) {
+  auto energy = [&](const std::vector<double>& x, double eps) {
+    double e = 0;
+    for (int t = 0; t < nt; ++t)
+      if (!forced[t]) e += weight[t] * energy_of(jacobian(data, t, x), eps);
+    return e;
+  };
+  auto min_det = [&](const std::vector<double>& x) {
     double m = std::numeric_limits<double>::infinity();
     for (int t = 0; t < nt; ++t) {
-      const double d = jacobian(data, t, xv).determinant();
+      if (forced[t]) continue;
+      const double d = jacobian(data, t, x).determinant();
       m = std::isfinite(d) ? std::min(m, d) : -std::numeric_limits<double>::infinity();
     }
     return m;
   };
-  out.min_det = min_det(x);
-  if (n == 0) return out;
 
+  BarrierOutcome out;
+  std::vector<double> x, yt(n), xt;
+  map.eval(y, x);
+  out.min_det = min_det(x);
+  if (n == 0 || !(out.min_det < std::numeric_limits<double>::infinity())) return out;
+
+  ReducedAssembler assembler(data, map, false);
   SpdSolver solver;
   bool analyzed = false;
   double e0 = 1e-3;
-  int valid_since = -1;
-  double prev_energy = std::numeric_limits<double>::infinity();
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(static_cast<std::size_t>(nt) * 144 + n);
-
+  int valid_since = -1, stalled = 0;
+  double prev_energy = std::numeric_limits<double>::infinity(), best_dmin = out.min_det;
+  auto count_bad = [&](const std::vector<double>& xv) {
+    int b = 0;
+    for (int t = 0; t < nt; ++t)
+      if (!forced[t]) b += !(jacobian(data, t, xv).determinant() > options.min_relative_det);
+    return b;
+  };
+  int best_bad = count_bad(x);
   for (int outer = 0; outer < options.barrier_outer_iterations; ++outer) {
     const double dmin = out.min_det;
     const bool valid = dmin > options.min_relative_det;
     if (valid && valid_since < 0) valid_since = outer;
     const double eps = dmin > 0 ? e0 : std::sqrt(e0 * e0 + 0.04 * dmin * dmin);
-    const double e_start = obj.value(x, eps);
-    if (valid && (std::fabs(prev_energy - e_start) < 1e-5 * std::fabs(e_start) ||
-                  outer >= valid_since + 5)) {
-      break;
-    }
-    prev_energy = e_start;
-    double energy = e_start;
+    double e = energy(x, eps);
+    // Stop once injective and converged (or a few outer iterations after becoming injective).
+    if (valid && (std::fabs(prev_energy - e) < 1e-5 * std::fabs(e) || outer >= valid_since + 3)) break;
+    prev_energy = e;
     for (int step = 0; step < options.barrier_newton_steps; ++step) {
-      // Assemble the reduced gradient and projected Hessian.
-      trip.clear();
-      Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-      for (int i = 0; i < n; ++i) trip.emplace_back(i, i, 0.0);
-      for (int t = 0; t < nt; ++t) {
-        const Eigen::Matrix3d j = jacobian(data, t, x);
-        Vec9 gj;
-        Mat9 hj;
-        derivatives(j, eps, gj, hj);
-        Eigen::Matrix<double, 9, 12> b = Eigen::Matrix<double, 9, 12>::Zero();
-        for (int i = 0; i < 4; ++i)
-          for (int k = 0; k < 3; ++k)
-            for (int l = 0; l < 3; ++l) b(3 * k + l, 3 * i + k) = data.jac[t][3 * i + l];
-        const Vec12 gx = obj.weight[t] * (b.transpose() * gj);
-        const Mat12 hx = obj.weight[t] * (b.transpose() * hj * b);
-        const auto& var = data.var[t];
-        for (int a = 0; a < 12; ++a) {
-          for (std::size_t p = map.begin(var[a]); p < map.end(var[a]); ++p) {
-            g[map.index(p)] += map.coef(p) * gx[a];
-            for (int c = 0; c < 12; ++c)
-              for (std::size_t q = map.begin(var[c]); q < map.end(var[c]); ++q)
-                trip.emplace_back(map.index(p), map.index(q), map.coef(p) * map.coef(q) * hx(a, c));
-          }
-        }
-      }
-      SpMat h(n, n);
-      h.setFromTriplets(trip.begin(), trip.end());
+      assembler.assemble(
+          [&](int t, Eigen::Matrix<double, 12, 12>& h, Eigen::Matrix<double, 12, 1>& g) {
+            if (forced[t]) return;
+            Vec9 gj;
+            Mat9 hj;
+            derivatives(jacobian(data, t, x), eps, gj, hj);
+            Eigen::Matrix<double, 9, 12> b = Eigen::Matrix<double, 9, 12>::Zero();
+            for (int i = 0; i < 4; ++i)
+              for (int k = 0; k < 3; ++k)
+                for (int l = 0; l < 3; ++l) b(3 * k + l, 3 * i + k) = data.jac[t][3 * i + l];
+            g = weight[t] * (b.transpose() * gj);
+            h = weight[t] * (b.transpose() * hj * b);
+          },
+          0.0);
+      SpMat& h = assembler.matrix();
       double trace = 0;
       for (int i = 0; i < n; ++i) trace += h.coeff(i, i);
-      double lambda = 1e-9 * trace / n + 1e-300;
+      double shift = 1e-9 * trace / n + 1e-300, applied = 0;
       Eigen::VectorXd dir;
-      for (int attempt = 0; attempt < 6; ++attempt) {
-        SpMat hl = h;
-        for (int i = 0; i < n; ++i) hl.coeffRef(i, i) += lambda;
-        if (solver.factorize(hl, !analyzed)) {
-          analyzed = true;
-          dir = solver.solve(-g);
-          if (dir.allFinite()) break;
-        }
+      for (int attempt = 0; attempt < 6 && dir.size() == 0; ++attempt, shift *= 100) {
+        for (int i = 0; i < n; ++i) h.coeffRef(i, i) += shift - applied;
+        applied = shift;
+        const bool ok = solver.factorize(h, !analyzed);
         analyzed = true;
-        dir.resize(0);
-        lambda *= 100;
+        if (!ok) continue;
+        dir = solver.solve(-assembler.vector());
+        if (!dir.allFinite()) dir.resize(0);
       }
       if (dir.size() == 0) break;
-      const double slope = g.dot(dir);
-      if (!(slope < 0) || -slope < 1e-14 * std::fabs(energy)) break;
+      const double slope = assembler.vector().dot(dir);
+      if (!(slope < 0) || -slope < 1e-12 * std::fabs(e)) break;  // Newton decrement ~ 0
       // Backtracking line search; once all tets are positive they stay positive.
       const bool keep_positive = out.min_det > 0;
-      double alpha = 1;
       bool accepted = false;
-      std::vector<double> yt(n), xt;
+      double alpha = 1;
       for (int ls = 0; ls < 40 && !accepted; ++ls, alpha *= 0.5) {
         for (int i = 0; i < n; ++i) yt[i] = y[i] + alpha * dir[i];
         map.eval(yt, xt);
         if (keep_positive && !(min_det(xt) > 0)) continue;
-        const double et = obj.value(xt, eps);
-        if (std::isfinite(et) && et <= energy + 1e-4 * alpha * slope) {
+        const double et = energy(xt, eps);
+        if (std::isfinite(et) && et <= e + 1e-4 * alpha * slope) {
           accepted = true;
-          y = yt;
-          x = xt;
-          energy = et;
+          y.swap(yt);
+          x.swap(xt);
+          e = et;
         }
       }
       ++out.iterations;
@@ -227,9 +215,22 @@ BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<
       if (!accepted) break;
     }
     log.verbose("igm: barrier outer " + std::to_string(outer) + ": eps " + std::to_string(eps) +
-                ", energy " + std::to_string(energy) + ", min det " + std::to_string(out.min_det));
+                ", energy " + std::to_string(e) + ", min det " + std::to_string(out.min_det));
+    // Give up when neither the number of inverted tets nor the minimum determinant improves
+    // (typically an infeasible integer assignment: a forced collapse).
+    const int bad = count_bad(x);
+    if (bad < best_bad || out.min_det > best_dmin + 1e-3) {
+      best_bad = std::min(best_bad, bad);
+      best_dmin = std::max(best_dmin, out.min_det);
+      stalled = 0;
+    } else if (++stalled >= 8 && bad > 0) {
+      break;
+    }
     if (outer % 10 == 9) e0 = std::max(e0 / 2, 1e-8);
   }
+  int n_forced = 0;
+  for (int t = 0; t < nt; ++t) n_forced += forced[t];
+  out.forced_tets = n_forced;
   return out;
 }
 

@@ -152,51 +152,103 @@ Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b) const { return impl_-
 
 // ---------------------------------------------------------------------------------------------
 
-QuadraticProblem::QuadraticProblem(const TetData& data, const ReducedMap& map,
-                                   std::vector<double> y_ref)
-    : data_(data), map_(map), y_ref_(std::move(y_ref)) {}
-
-void QuadraticProblem::assemble(const std::vector<double>& w) {
-  const int n = map_.n_active();
+ReducedAssembler::ReducedAssembler(const TetData& data, const ReducedMap& map, bool same_coordinate_only)
+    : data_(data), map_(map), same_coordinate_only_(same_coordinate_only) {
+  const int n = map.n_active();
   std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(static_cast<std::size_t>(data_.n_tets()) * 60 + n);
-  b_ = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i) trip.emplace_back(i, i, 0.0);
-  for (int t = 0; t < data_.n_tets(); ++t) {
-    if (data_.volume[t] == 0) continue;
-    const auto& var = data_.var[t];
-    const auto& kt = data_.stiffness[t];
-    const double wt = w.empty() ? 1.0 : w[t];
-    for (int k = 0; k < 3; ++k) {
-      for (int i = 0; i < 4; ++i) {
-        const int a = var[3 * i + k];
-        double rhs = 0;
-        for (int j = 0; j < 4; ++j) {
-          const int b = var[3 * j + k];
-          const double hab = wt * kt[4 * i + j];
-          rhs += hab * (data_.target[b] - map_.constant(b));
-          for (std::size_t p = map_.begin(a); p < map_.end(a); ++p)
-            for (std::size_t q = map_.begin(b); q < map_.end(b); ++q)
-              trip.emplace_back(map_.index(p), map_.index(q), hab * map_.coef(p) * map_.coef(q));
+  auto visit = [&](auto&& emit) {
+    for (int t = 0; t < data.n_tets(); ++t) {
+      if (data.volume[t] == 0 && same_coordinate_only) continue;
+      const auto& var = data.var[t];
+      for (int a = 0; a < 12; ++a)
+        for (int b = 0; b < 12; ++b) {
+          if (same_coordinate_only && a % 3 != b % 3) continue;
+          for (std::size_t p = map.begin(var[a]); p < map.end(var[a]); ++p)
+            for (std::size_t q = map.begin(var[b]); q < map.end(var[b]); ++q) emit(map.index(p), map.index(q));
         }
-        for (std::size_t p = map_.begin(a); p < map_.end(a); ++p) b_[map_.index(p)] += map_.coef(p) * rhs;
+    }
+  };
+  visit([&](int r, int c) { trip.emplace_back(r, c, 0.0); });
+  h_.resize(n, n);
+  h_.setFromTriplets(trip.begin(), trip.end());
+  h_.makeCompressed();
+  auto find = [&](int r, int c) {
+    const int* inner = h_.innerIndexPtr();
+    const int lo = h_.outerIndexPtr()[c], hi = h_.outerIndexPtr()[c + 1];
+    return static_cast<int>(std::lower_bound(inner + lo, inner + hi, r) - inner);
+  };
+  visit([&](int r, int c) { slot_.push_back(find(r, c)); });
+  diag_slot_.resize(n);
+  for (int i = 0; i < n; ++i) diag_slot_[i] = find(i, i);
+  g_ = Eigen::VectorXd::Zero(n);
+}
+
+void ReducedAssembler::assemble(const Local& local, double shift) {
+  double* val = h_.valuePtr();
+  std::fill(val, val + h_.nonZeros(), 0.0);
+  g_.setZero();
+  Eigen::Matrix<double, 12, 12> h;
+  Eigen::Matrix<double, 12, 1> g;
+  std::size_t s = 0;
+  for (int t = 0; t < data_.n_tets(); ++t) {
+    if (data_.volume[t] == 0 && same_coordinate_only_) continue;
+    h.setZero();
+    g.setZero();
+    local(t, h, g);
+    const auto& var = data_.var[t];
+    for (int a = 0; a < 12; ++a) {
+      for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p) g_[map_.index(p)] += map_.coef(p) * g[a];
+      for (int b = 0; b < 12; ++b) {
+        if (same_coordinate_only_ && a % 3 != b % 3) continue;
+        const double hab = h(a, b);
+        for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p) {
+          const double cp = map_.coef(p) * hab;
+          for (std::size_t q = map_.begin(var[b]); q < map_.end(var[b]); ++q) val[slot_[s++]] += cp * map_.coef(q);
+        }
       }
     }
   }
-  h_.resize(n, n);
-  h_.setFromTriplets(trip.begin(), trip.end());
+  for (int i = 0; i < n(); ++i) val[diag_slot_[i]] += shift;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+QuadraticProblem::QuadraticProblem(const TetData& data, const ReducedMap& map,
+                                   std::vector<double> y_ref)
+    : data_(data), map_(map), y_ref_(std::move(y_ref)), assembler_(data, map, true) {}
+
+void QuadraticProblem::assemble(const std::vector<double>& w) {
+  // Per coordinate: w vol (X - y)^T K (X - y) with X = L y + c: rhs K (target - c).
   double trace = 0;
-  for (int i = 0; i < n; ++i) trace += h_.coeff(i, i);
+  assembler_.assemble(
+      [&](int t, Eigen::Matrix<double, 12, 12>& h, Eigen::Matrix<double, 12, 1>& g) {
+        const auto& var = data_.var[t];
+        const auto& kt = data_.stiffness[t];
+        const double wt = w.empty() ? 1.0 : w[t];
+        for (int k = 0; k < 3; ++k)
+          for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) {
+              const double hij = wt * kt[4 * i + j];
+              h(3 * i + k, 3 * j + k) = hij;
+              const int b = var[3 * j + k];
+              g[3 * i + k] += hij * (data_.target[b] - map_.constant(b));
+            }
+      },
+      0.0);
+  SpMat& h = assembler_.matrix();
+  const int n = assembler_.n();
+  for (int i = 0; i < n; ++i) trace += h.coeff(i, i);
+  // Tikhonov toward the scaled input: fixes the translation gauge of the baseline.
   const double delta = 1e-9 * (n > 0 ? trace / n : 1.0) + 1e-300;
-  for (int i = 0; i < n; ++i) {
-    h_.coeffRef(i, i) += delta;
-    b_[i] += delta * y_ref_[i];
-  }
+  for (int i = 0; i < n; ++i) h.coeffRef(i, i) += delta;
+  b_ = assembler_.vector();
+  for (int i = 0; i < n; ++i) b_[i] += delta * y_ref_[i];
 }
 
 void QuadraticProblem::held_system(const std::vector<char>& held, const std::vector<double>& value) {
   const int n = map_.n_active();
-  a_ = h_;
+  a_ = assembler_.matrix();
   rhs_ = b_;
   if (held.empty()) return;
   for (int c = 0; c < n; ++c) {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Sparse>
 #include <array>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -58,6 +59,31 @@ class ReducedMap {
   std::vector<double> z_fixed_;
 };
 
+/// Assembles sum_t L_t^T H_t L_t and sum_t L_t^T g_t for per-tet 12x12 blocks H_t (corner i,
+/// coordinate k at 3i+k) through a scatter map computed once: the matrix pattern never changes,
+/// so one symbolic factorization serves every solve.
+class ReducedAssembler {
+ public:
+  /// same_coordinate_only: blocks couple only equal coordinates (the quadratic energy).
+  ReducedAssembler(const TetData& data, const ReducedMap& map, bool same_coordinate_only);
+  using Local = std::function<void(int tet, Eigen::Matrix<double, 12, 12>& h,
+                                   Eigen::Matrix<double, 12, 1>& g)>;
+  /// Calls `local` per tet (for tets with energy) and accumulates; the diagonal gets `shift`.
+  void assemble(const Local& local, double shift);
+  SpMat& matrix() { return h_; }
+  const Eigen::VectorXd& vector() const { return g_; }
+  int n() const { return static_cast<int>(g_.size()); }
+
+ private:
+  const TetData& data_;
+  const ReducedMap& map_;
+  bool same_coordinate_only_;
+  SpMat h_;
+  Eigen::VectorXd g_;
+  std::vector<int> slot_;       // value index per (tet, a, b, term pair), in assembly order
+  std::vector<int> diag_slot_;  // value index of each diagonal entry
+};
+
 /// Sparse symmetric positive definite solves with CHOLMOD (supernodal LL^T); the symbolic
 /// analysis is done once per pattern.
 class SpdSolver {
@@ -95,7 +121,8 @@ class QuadraticProblem {
   const TetData& data_;
   const ReducedMap& map_;
   std::vector<double> y_ref_;
-  SpMat h_, a_;
+  ReducedAssembler assembler_;
+  SpMat a_;
   Eigen::VectorXd b_, rhs_;
   SpdSolver solver_;
   bool analyzed_ = false;
@@ -114,7 +141,8 @@ int stiffen(const TetData& data, const std::vector<double>& x, const std::vector
 
 struct BarrierOutcome {
   int iterations = 0;
-  double min_det = 0;
+  double min_det = 0;   // over the tets that can move
+  int forced_tets = 0;  // tets whose corners are all fixed by the constraints / integers
 };
 /// Foldover-free untangling (Garanzha et al. 2021, reparam.md §6.2) by projected Newton in the
 /// active variables, starting from y.

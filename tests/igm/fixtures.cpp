@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <queue>
 
 #include "core/predicates.h"
@@ -226,6 +227,108 @@ PathConstraint make_constraint(const TetMesh& m, int v_from, int t_from, int v_t
   c.offset = offset;
   c.constrained = constrained;
   return c;
+}
+
+PathConstraintSet constraints_from_igm(const ParamMesh& igm, const ParamAnalysis& pa, int root_vertex,
+                                       int root_tet) {
+  const TetMesh& m = igm.mesh;
+  std::vector<int> parent(m.n_tets(), -1);
+  std::vector<Transition> tau(m.n_tets());
+  std::vector<char> seen(m.n_tets(), 0);
+  std::queue<int> q;
+  q.push(root_tet);
+  seen[root_tet] = 1;
+  while (!q.empty()) {
+    const int t = q.front();
+    q.pop();
+    for (int i = 0; i < 4; ++i) {
+      const int h = m.tet_halfface(t, i), nb = m.halfface_tet(h ^ 1);
+      if (nb < 0 || seen[nb]) continue;
+      seen[nb] = 1;
+      parent[nb] = h;
+      tau[nb] = tau[t].then(pa.transition(h));
+      q.push(nb);
+    }
+  }
+  auto path = [&](int t) {
+    std::vector<int> p;
+    for (; t != root_tet; t = m.halfface_tet(parent[t])) p.push_back(parent[t]);
+    std::reverse(p.begin(), p.end());
+    return p;
+  };
+  const Vec3Q& root = igm.param_of(root_tet, root_vertex);
+  PathConstraintSet pcs;
+  pcs.root_vertex = root_vertex;
+  pcs.root_tet = root_tet;
+  std::map<std::pair<int, int>, std::array<bool, 3>> wanted;  // (vertex, tet) -> components
+  auto want = [&](int v, int t, int k) { wanted[{v, t}][k] = true; };
+  for (int f = 0; f < m.n_faces(); ++f) {
+    const int t = m.halfface_tet(2 * f);
+    const bool feature = igm.has_features && igm.feature_face[f];
+    if (!m.is_boundary_face(f) && !feature) continue;
+    const auto& fv = m.face_vertices(f);
+    int axis = pa.boundary_face_axis[f];
+    if (axis < 0) {
+      for (int k = 0; k < 3; ++k)
+        if (igm.param_of(t, fv[0])[k] == igm.param_of(t, fv[1])[k] && igm.param_of(t, fv[1])[k] == igm.param_of(t, fv[2])[k]) axis = k;
+    }
+    for (int v : fv) want(v, t, axis);
+  }
+  for (int e = 0; e < m.n_edges(); ++e) {
+    if (!pa.edges[e].singular && !(igm.has_features && igm.feature_edge[e])) continue;
+    const int t = m.edge_tets(e)[0];
+    const int a = m.edge_vertices(e)[0], b = m.edge_vertices(e)[1];
+    for (int k = 0; k < 3; ++k) {
+      if (igm.param_of(t, a)[k] != igm.param_of(t, b)[k]) continue;
+      want(a, t, k);
+      want(b, t, k);
+    }
+  }
+  if (igm.has_features) {
+    for (int v = 0; v < m.n_vertices(); ++v)
+      if (igm.feature_vertex[v])
+        for (int k = 0; k < 3; ++k) want(v, m.vertex_tets(v)[0], k);
+  }
+  auto offset_of = [&](const Vec3Q& d, const std::array<bool, 3>& cons) {
+    Vec3i o(0, 0, 0);
+    for (int k = 0; k < 3; ++k) {
+      if (!cons[k]) continue;
+      EXPECT_EQ(d[k].get_den(), 1) << "component " << k << " = " << to_string(d[k]);
+      o[k] = d[k].get_num().get_si();
+    }
+    return o;
+  };
+  for (const auto& [key, cons] : wanted) {
+    const auto [v, t] = key;
+    PathConstraint c;
+    c.vertex_from = root_vertex;
+    c.tet_from = root_tet;
+    c.vertex_to = v;
+    c.tet_to = t;
+    c.halffaces = path(t);
+    c.constrained = cons;
+    c.offset = offset_of(igm.param_of(t, v) - tau[t].apply(root), cons);
+    pcs.constraints.push_back(std::move(c));
+  }
+  // Every translation, by cycles from the root: for each face off the BFS tree whose loop (tree
+  // path to side 0, across the face, tree path back from side 1) has a non-trivial holonomy.
+  for (int f = 0; f < m.n_faces(); ++f) {
+    if (m.is_boundary_face(f)) continue;
+    const int t0 = m.halfface_tet(2 * f), t1 = m.halfface_tet(2 * f + 1);
+    if (parent[t1] == 2 * f || parent[t0] == 2 * f + 1) continue;  // a tree face
+    const Transition loop = tau[t0].then(pa.transition(2 * f)).then(tau[t1].inverse());
+    if (loop.is_identity()) continue;
+    PathConstraint c;
+    c.vertex_from = c.vertex_to = root_vertex;
+    c.tet_from = c.tet_to = root_tet;
+    c.halffaces = path(t0);
+    c.halffaces.push_back(2 * f);
+    const std::vector<int> back = path(t1);
+    for (auto it = back.rbegin(); it != back.rend(); ++it) c.halffaces.push_back(*it ^ 1);
+    c.offset = offset_of(root - loop.apply(root), c.constrained);
+    pcs.constraints.push_back(std::move(c));
+  }
+  return pcs;
 }
 
 }  // namespace hexquant::test

@@ -63,4 +63,11 @@ PathConstraint make_constraint(const TetMesh& m, int v_from, int t_from, int v_t
                                Vec3i offset, std::array<bool, 3> constrained = {true, true, true},
                                const std::function<bool(int face)>& blocked = {});
 
+/// Path constraints that pin every integer quantity of an existing integer-grid map `igm`
+/// (boundary and feature planes, singular and feature lines, feature points, every transition
+/// translation) relative to the root, along a BFS tree of tets: a stand-in for a quantizer on real
+/// data. Offsets are read from `igm`, so a map built from them must reproduce its integers.
+PathConstraintSet constraints_from_igm(const ParamMesh& igm, const ParamAnalysis& pa, int root_vertex,
+                                       int root_tet);
+
 }  // namespace hexquant::test

@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: MIT
+// Benchmark of the integer-grid-map stage over the dataset: per file, the rounding baseline at
+// N hexes (valid or not, inverted tets before/after repair, time per stage, medians over
+// repetitions), and optionally the coarsest N where rounding yields a valid map (binary search,
+// paper Table 2 column "round"; the "ours" column needs the quantizer).
+//
+//   bench_igm [--hexes N] [--repeat R] [--filter SUBSTRING] [--stiffening K] [--coarsest]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "igm/igm.h"
+
+namespace fs = std::filesystem;
+using namespace hexquant;
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string short_name(const fs::path& p) {
+  std::string s = p.stem().string();
+  if (s.size() > 34) s = s.substr(0, 15) + ".." + s.substr(s.size() - 17);
+  return s;
+}
+
+struct Row {
+  std::string name;
+  int tets = 0, ints = 0, inv_before = 0, inv_after = 0, hexes = 0;
+  bool valid = false;
+  std::map<std::string, std::vector<double>> stage;
+  std::vector<double> total;
+  double coarsest = -1;
+  int coarsest_evals = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double hexes = 1000;
+  int repeat = 1, stiffening = -1;
+  bool coarsest = false;
+  std::string filter;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (a == "--hexes") hexes = std::atof(next().c_str());
+    else if (a == "--repeat") repeat = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--filter") filter = next();
+    else if (a == "--stiffening") stiffening = std::atoi(next().c_str());
+    else if (a == "--coarsest") coarsest = true;
+    else {
+      std::fprintf(stderr, "usage: bench_igm [--hexes N] [--repeat R] [--filter S] [--stiffening K] [--coarsest]\n");
+      return 64;
+    }
+  }
+  const fs::path root = fs::path(HEXQUANT_DATA_DIR) / "mc3d-samples";
+  if (!fs::is_directory(root)) {
+    std::fprintf(stderr, "bench_igm: %s not found\n", root.c_str());
+    return 6;
+  }
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.path().extension() == ".hexex" && e.path().string().find(filter) != std::string::npos)
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+
+  std::printf("rounding baseline at N = %g (%d repetition%s; times are medians in seconds)\n", hexes, repeat,
+              repeat > 1 ? "s" : "");
+  std::printf("%-34s %6s %4s %6s %5s %5s %5s %7s %7s %7s %7s %7s%s\n", "file", "tets", "ints", "hexes", "inv0",
+              "inv", "valid", "constr", "round", "stiff", "barrier", "total", coarsest ? "  coarsest(evals)" : "");
+  std::vector<Row> rows;
+  for (const fs::path& f : files) {
+    auto pm = load_param_mesh(f.string());
+    if (!pm) {
+      std::printf("%-34s error: %s\n", short_name(f).c_str(), pm.error().message.c_str());
+      continue;
+    }
+    const ParamAnalysis pa = analyze(*pm);
+    Row row;
+    row.name = short_name(f);
+    row.tets = pm->mesh.n_tets();
+    RoundingOptions o;
+    if (stiffening >= 0) o.injectivity.stiffening_iterations = stiffening;
+    o.scale = scale_for_hex_count(hexes, pa.parametric_volume);
+    bool failed = false;
+    for (int r = 0; r < repeat; ++r) {
+      auto res = compute_rounding_igm(*pm, pa, o);
+      if (!res) {
+        std::printf("%-34s error: %s\n", row.name.c_str(), res.error().message.c_str());
+        failed = true;
+        break;
+      }
+      const IgmReport& rep = res->report;
+      row.ints = rep.integer_unknowns;
+      row.inv_before = rep.inverted_tets_before;
+      row.inv_after = rep.inverted_tets;
+      row.hexes = static_cast<int>(rep.hexes);
+      row.valid = rep.valid_igm;
+      for (const StageTime& s : rep.stages) row.stage[s.name].push_back(s.seconds);
+      row.total.push_back(rep.seconds);
+    }
+    if (failed) continue;
+    if (coarsest) {
+      RoundingOptions c = o;
+      const CoarsestSearch s = find_coarsest_valid(
+          [&](double n) -> Result<bool> {
+            c.scale = scale_for_hex_count(n, pa.parametric_volume);
+            auto r = compute_rounding_igm(*pm, pa, c);
+            if (!r) return r.error();
+            return r->report.valid_igm;
+          },
+          1, 1e5, 0.05);
+      row.coarsest = s.hexes;
+      row.coarsest_evals = s.evaluations;
+    }
+    auto st = [&](const char* k) { return row.stage.count(k) ? median(row.stage[k]) : 0.0; };
+    std::printf("%-34s %6d %4d %6d %5d %5d %5s %7.2f %7.2f %7.2f %7.2f %7.2f", row.name.c_str(), row.tets, row.ints,
+                row.hexes, row.inv_before, row.inv_after, row.valid ? "yes" : "NO", st("constraints"),
+                st("rounding"), st("stiffening"), st("barrier"), median(row.total));
+    if (coarsest) std::printf("  %8.0f (%d)", row.coarsest, row.coarsest_evals);
+    std::printf("\n");
+    std::fflush(stdout);
+    rows.push_back(std::move(row));
+  }
+  int valid = 0, repaired = 0, before = 0;
+  std::vector<double> totals, per_tet;
+  for (const Row& r : rows) {
+    valid += r.valid;
+    before += r.inv_before > 0;
+    repaired += r.inv_before > 0 && r.valid;
+    totals.push_back(median(r.total));
+    per_tet.push_back(1e6 * median(r.total) / r.tets);
+  }
+  std::printf("\nvalid integer-grid maps: %d / %zu (%.0f%%); inverted tets after rounding in %d files, repaired in %d\n",
+              valid, rows.size(), rows.empty() ? 0.0 : 100.0 * valid / rows.size(), before, repaired);
+  std::printf("median total %.2f s, median %.1f us per tet\n", median(totals), median(per_tet));
+  return 0;
+}
