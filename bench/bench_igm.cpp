@@ -7,6 +7,7 @@
 //   bench_igm [--hexes N] [--repeat R] [--filter SUBSTRING] [--stiffening K] [--coarsest]
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -38,7 +39,7 @@ struct Row {
   int tets = 0, ints = 0, inv_before = 0, inv_after = 0, hexes = 0;
   bool valid = false;
   std::map<std::string, std::vector<double>> stage;
-  std::vector<double> total;
+  std::vector<double> total, cpu;
   double coarsest = -1;
   int coarsest_evals = 0;
 };
@@ -76,8 +77,8 @@ int main(int argc, char** argv) {
 
   std::printf("rounding baseline at N = %g (%d repetition%s; times are medians in seconds)\n", hexes, repeat,
               repeat > 1 ? "s" : "");
-  std::printf("%-34s %6s %4s %6s %5s %5s %5s %7s %7s %7s %7s %7s%s\n", "file", "tets", "ints", "hexes", "inv0",
-              "inv", "valid", "constr", "round", "stiff", "barrier", "total", coarsest ? "  coarsest(evals)" : "");
+  std::printf("%-34s %6s %4s %6s %5s %5s %5s %7s %7s %7s %7s %7s %7s%s\n", "file", "tets", "ints", "hexes", "inv0",
+              "inv", "valid", "constr", "round", "stiff", "barrier", "total", "cpu", coarsest ? "  coarsest(evals)" : "");
   std::vector<Row> rows;
   for (const fs::path& f : files) {
     auto pm = load_param_mesh(f.string());
@@ -94,7 +95,9 @@ int main(int argc, char** argv) {
     o.scale = scale_for_hex_count(hexes, pa.parametric_volume);
     bool failed = false;
     for (int r = 0; r < repeat; ++r) {
+      const std::clock_t c0 = std::clock();
       auto res = compute_rounding_igm(*pm, pa, o);
+      row.cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
       if (!res) {
         std::printf("%-34s error: %s\n", row.name.c_str(), res.error().message.c_str());
         failed = true;
@@ -124,25 +127,28 @@ int main(int argc, char** argv) {
       row.coarsest_evals = s.evaluations;
     }
     auto st = [&](const char* k) { return row.stage.count(k) ? median(row.stage[k]) : 0.0; };
-    std::printf("%-34s %6d %4d %6d %5d %5d %5s %7.2f %7.2f %7.2f %7.2f %7.2f", row.name.c_str(), row.tets, row.ints,
-                row.hexes, row.inv_before, row.inv_after, row.valid ? "yes" : "NO", st("constraints"),
-                st("rounding"), st("stiffening"), st("barrier"), median(row.total));
+    std::printf("%-34s %6d %4d %6d %5d %5d %5s %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f", row.name.c_str(), row.tets,
+                row.ints, row.hexes, row.inv_before, row.inv_after, row.valid ? "yes" : "NO", st("constraints"),
+                st("rounding"), st("stiffening"), st("barrier"), median(row.total), median(row.cpu));
     if (coarsest) std::printf("  %8.0f (%d)", row.coarsest, row.coarsest_evals);
     std::printf("\n");
     std::fflush(stdout);
     rows.push_back(std::move(row));
   }
   int valid = 0, repaired = 0, before = 0;
-  std::vector<double> totals, per_tet;
+  std::vector<double> totals, cpus, per_tet;
   for (const Row& r : rows) {
     valid += r.valid;
     before += r.inv_before > 0;
     repaired += r.inv_before > 0 && r.valid;
     totals.push_back(median(r.total));
-    per_tet.push_back(1e6 * median(r.total) / r.tets);
+    cpus.push_back(median(r.cpu));
+    per_tet.push_back(1e6 * median(r.cpu) / r.tets);
   }
   std::printf("\nvalid integer-grid maps: %d / %zu (%.0f%%); inverted tets after rounding in %d files, repaired in %d\n",
               valid, rows.size(), rows.empty() ? 0.0 : 100.0 * valid / rows.size(), before, repaired);
-  std::printf("median total %.2f s, median %.1f us per tet\n", median(totals), median(per_tet));
+  std::printf("median wall %.2f s, median cpu %.2f s, median %.0f us cpu per tet (wall clock is inflated on a "
+              "loaded machine; times in the table are wall clock)\n",
+              median(totals), median(cpus), median(per_tet));
   return 0;
 }

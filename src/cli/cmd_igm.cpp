@@ -133,9 +133,11 @@ int run_compute(const IgmCliOptions& o) {
   j["target_hexes"] = o.hexes;
   j["scale"] = r.scale;
   j["hexes"] = r.hexes;
+  if (qgp) j["expected_hexes"] = r.expected_hexes;
   j["volume"] = r.volume.get_d();
   j["inverted_tets_before"] = r.inverted_tets_before;
   j["inverted_tets"] = r.inverted_tets;
+  j["collapsed_tets"] = r.collapsed_tets;
   j["valid_igm"] = r.valid_igm;
   j["min_det"] = r.min_det;
   j["mean_det"] = r.mean_det;
@@ -170,7 +172,8 @@ int run_compute(const IgmCliOptions& o) {
     row("hexes (quantized volume)", std::to_string(r.hexes));
     row("integer unknowns", std::to_string(r.integer_unknowns));
     row("inverted tets before repair", std::to_string(r.inverted_tets_before));
-    row("inverted tets after repair", std::to_string(r.inverted_tets));
+    row("inverted tets after repair", std::to_string(r.inverted_tets) + " (" + std::to_string(r.collapsed_tets) +
+                                          " collapsed onto a grid plane)");
     row("stiffening / barrier iters", std::to_string(r.stiffening_iterations) + " / " +
                                           std::to_string(r.barrier_iterations));
     row("min / mean det J (normalized)", std::to_string(r.min_det) + " / " + std::to_string(r.mean_det));

@@ -152,6 +152,13 @@ Result<IgmResult> finish(const ParamMesh& pm, const IgmSystem& sys, const TetDat
   }
   double min_det = std::numeric_limits<double>::infinity(), sum_det = 0;
   for (int t = 0; t < m.n_tets(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const Rational& a = out.param(t, 0)[k];
+      if (a == out.param(t, 1)[k] && a == out.param(t, 2)[k] && a == out.param(t, 3)[k]) {
+        ++report.collapsed_tets;
+        break;
+      }
+    }
     const Rational d = det3(out.param(t, 0), out.param(t, 1), out.param(t, 2), out.param(t, 3));
     const double rel = d.get_d() / (6.0 * data.target_volume[t]);
     min_det = std::min(min_det, rel);
@@ -210,8 +217,15 @@ Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnaly
   }
   log.info("igm: " + std::to_string(report.inverted_tets_before) + " tets inverted after the "
            "solve, " + std::to_string(st->inverted_best) + " after stiffening");
+  report.expected_hexes = constraints.hexes;
   auto res = finish(pm, *sys, data, map.expand(y), std::move(report), options.check, stages);
-  if (res) res->report.seconds = total.seconds();
+  if (!res) return res;
+  res->report.seconds = total.seconds();
+  // §8.7: the volume is fixed by the constraints; a mismatch means a scale or convention bug.
+  if (constraints.hexes > 0 && res->report.hexes != constraints.hexes) {
+    log.info("igm: warning: the map has " + std::to_string(res->report.hexes) +
+             " hexes but the quantization announced " + std::to_string(constraints.hexes));
+  }
   return res;
 }
 

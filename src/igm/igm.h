@@ -143,12 +143,17 @@ struct IgmReport {
   // Injectivity.
   int inverted_tets_before = 0;  // after the first solve, before any repair (det <= margin)
   int inverted_tets = 0;         // final, exact: det J_t <= 0
+  /// Final tets with all four corners on one grid plane (same value of one coordinate): their
+  /// volume is forced to zero by the integer assignment, no map solver can repair them (the
+  /// typical failure of rounding: two planes or a plane and a singular line merged).
+  int collapsed_tets = 0;
   int stiffening_iterations = 0, barrier_iterations = 0;
   double min_det = 0, mean_det = 0;  // det(J_t M_t^-1), M_t = s J_t^in (1 = volume kept)
   double energy = 0;                 // sum_t vol_t ||J_t - M_t||^2 / sum_t vol_t ||M_t||^2
   // Output.
   Rational volume;          // exact parametric volume of the map
   std::int64_t hexes = 0;   // volume rounded to the nearest integer (exact count if valid)
+  std::int64_t expected_hexes = 0;  // quantized: constraints.hexes (0 if not given)
   bool double_exact = false;  // every parameter is exactly a double
   IgmCheck check;
   bool valid_igm = false;

@@ -55,6 +55,7 @@ TEST(IgmDatasets, RoundingBaselineVerdictMatchesTheChecker) {
     EXPECT_EQ(c.non_integer_transitions + c.non_integer_boundary_faces, 0) << rel;
     EXPECT_EQ(rep.non_integer_dependents, 0) << rel;
     EXPECT_TRUE(rep.double_exact) << rel;
+    EXPECT_LE(rep.collapsed_tets, rep.inverted_tets) << rel;  // a collapsed tet has volume 0
     EXPECT_GT(rep.hexes, 500) << rel;
     EXPECT_LT(rep.hexes, 2000) << rel;
     if (rep.valid_igm) {

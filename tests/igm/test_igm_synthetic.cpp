@@ -29,6 +29,7 @@ void expect_quantized_igm(const ParamMesh& in, const IgmResult& r, const PathCon
   EXPECT_TRUE(check.valid) << check.reason;
   EXPECT_TRUE(r.report.valid_igm);
   EXPECT_EQ(r.report.inverted_tets, 0);
+  EXPECT_EQ(r.report.collapsed_tets, 0);
   EXPECT_GT(r.report.min_det, 0);
   EXPECT_EQ(check.volume, expected_volume);
   EXPECT_EQ(r.report.volume, expected_volume);
@@ -370,6 +371,23 @@ TEST(IgmRounding, ScrambledBoxAndPrismAndRing) {
     EXPECT_TRUE(r->report.valid_igm) << r->report.check.reason;
     EXPECT_TRUE(r->report.volume == 16 || r->report.volume == 20) << to_string(r->report.volume);
   }
+}
+
+TEST(CoarsestSearch, FindsTheThresholdOfAMonotonePredicate) {
+  const auto valid_above = [](double threshold) {
+    return [threshold](double n) -> Result<bool> { return n >= threshold; };
+  };
+  const CoarsestSearch s = find_coarsest_valid(valid_above(137), 1, 1e5, 0.05);
+  EXPECT_GE(s.hexes, 137);
+  EXPECT_LE(s.hexes, 137 * 1.05 * 1.05);
+  EXPECT_LE(s.evaluations, 24);
+  for (const auto& [n, ok] : s.probes) EXPECT_EQ(ok, n >= 137);
+  EXPECT_EQ(find_coarsest_valid(valid_above(1e9), 1, 1e5).hexes, 0);  // never valid in range
+  EXPECT_EQ(find_coarsest_valid(valid_above(0), 1, 1e5).hexes, 1);
+  // Errors count as invalid.
+  const CoarsestSearch e = find_coarsest_valid(
+      [](double) -> Result<bool> { return make_error(ErrorCode::StageFailed, "x"); }, 1, 10);
+  EXPECT_EQ(e.hexes, 0);
 }
 
 }  // namespace
