@@ -343,6 +343,20 @@ TEST(IgmRounding, BoxExtentsAreRounded) {
   }
 }
 
+TEST(IgmRounding, ConjugateGradientUpdatesAndFixedIntegerStiffening) {
+  const test::Prism p = test::make_prism({});
+  const ParamAnalysis pa = analyze(p.pm);
+  RoundingOptions o;
+  o.scale = 2;
+  o.injectivity.stiffening_iterations = 3;
+  o.full_resolve = false;
+  o.stiffen_around_rounding = false;
+  auto r = compute_rounding_igm(p.pm, pa, o);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_TRUE(r->report.valid_igm) << r->report.check.reason;
+  EXPECT_EQ(r->report.volume, Rational(3 * 3 * 3 * 2));  // 3 wedges of 3 x 3 x 2
+}
+
 TEST(IgmRounding, ScrambledBoxAndPrismAndRing) {
   RoundingOptions o;
   o.injectivity.stiffening_iterations = 5;
