@@ -193,7 +193,14 @@ Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnaly
   auto sys = build_system(pm, pa, Mode::Quantized, &constraints, scale, log);
   if (!sys) return sys.error();
   fill_system_stats(*sys, report);
-  for (char c : sys->integer_var) report.integer_unknowns += c;
+  {
+    // The independent integer unknowns (free integers under the structural constraints alone):
+    // the same count the baseline rounds, here all fixed by the path constraints.
+    auto structural = build_system(pm, pa, Mode::Rounding, nullptr, scale, Logger());
+    if (structural) {
+      for (int v : structural->var_of_z) report.integer_unknowns += structural->integer_var[v];
+    }
+  }
   if (sys->max_path_residual > 2.0) {
     log.info("igm: warning: a path constraint differs from the scaled input by " +
              std::to_string(sys->max_path_residual) +

@@ -135,7 +135,8 @@ struct IgmReport {
   // Problem size.
   int regions = 0, cut_faces = 0, cut_pieces = 0, variables = 0, constraint_rows = 0;
   int redundant_rows = 0, free_variables = 0;
-  /// Integer unknowns: determined by the path constraints (quantized) or rounded (baseline).
+  /// Independent integer unknowns (free integers under transitions and alignment alone): fixed
+  /// by the path constraints (quantized) or rounded (baseline).
   int integer_unknowns = 0;
   int rounding_batches = 0;   // baseline: batches in the final mixed-integer solve
   int non_integer_dependents = 0;  // baseline: integer quantities left fractional by elimination

@@ -79,6 +79,7 @@ TEST(IgmQuantized, BoxMapsOntoTheConstrainedGrid) {
   ASSERT_TRUE(r.ok()) << r.error().message;
   expect_quantized_igm(c.pm, *r, c.pcs, Rational(12));
   EXPECT_EQ(r->report.hexes, 12);
+  EXPECT_EQ(r->report.integer_unknowns, 6);  // the six planes of the box
   EXPECT_LT(r->report.max_constraint_residual, 1.0);  // 2.4 -> 2: the quantization error
   // Every box vertex on a face of the box lies exactly on the constrained plane.
   const BoxSpec& s = c.spec;
@@ -190,6 +191,8 @@ TEST(IgmQuantized, PrismAroundValence3SingularEdge) {
   ASSERT_TRUE(r.ok()) << r.error().message;
   expect_quantized_igm(c.prism.pm, *r, c.pcs, c.volume);
   EXPECT_EQ(c.volume, 42);
+  // Bottom, top and one plane per spoke, and the two coordinates of the singular axis.
+  EXPECT_EQ(r->report.integer_unknowns, 3 + 2 + 2);
 }
 
 TEST(IgmQuantized, PrismAroundValence5SingularEdge) {
@@ -200,6 +203,7 @@ TEST(IgmQuantized, PrismAroundValence5SingularEdge) {
   ASSERT_TRUE(r.ok()) << r.error().message;
   expect_quantized_igm(c.prism.pm, *r, c.pcs, c.volume);
   EXPECT_EQ(c.volume, 78);
+  EXPECT_EQ(r->report.integer_unknowns, 5 + 2 + 2);
 }
 
 TEST(IgmQuantized, ScrambledPrism) {
@@ -260,6 +264,7 @@ TEST(IgmQuantized, RingTranslationBecomesTheCycleLength) {
     auto r = compute_integer_grid_map(c.ring.pm, pa, c.pcs, fast_options());
     ASSERT_TRUE(r.ok()) << r.error().message;
     expect_quantized_igm(c.ring.pm, *r, c.pcs, Rational(4 * length));
+    EXPECT_EQ(r->report.integer_unknowns, 4 + 1);  // four planes and the seam translation
     // The seam translation is exactly the cycle length.
     const ParamAnalysis pa_out = analyze(r->map);
     ASSERT_FALSE(pa_out.transitions.empty());
