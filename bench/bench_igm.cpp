@@ -2,10 +2,12 @@
 // Benchmark of the integer-grid-map stage over the dataset: per file, the rounding baseline at
 // N hexes (valid or not, inverted tets before/after repair, time per stage, medians over
 // repetitions), and optionally the coarsest N where rounding yields a valid map (binary search,
-// paper Table 2 column "round"; the "ours" column needs the quantizer).
+// paper Table 2 column "round": the hex count of the coarsest valid map; the "ours" column needs
+// the quantizer).
 //
 //   bench_igm [--hexes N] [--repeat R] [--filter SUBSTRING] [--stiffening K] [--coarsest]
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <cstdlib>
@@ -40,7 +42,7 @@ struct Row {
   bool valid = false;
   std::map<std::string, std::vector<double>> stage;
   std::vector<double> total, cpu;
-  double coarsest = -1;
+  double coarsest = -1, coarsest_target = -1;  // hexes of the coarsest valid map, and its target N
   int coarsest_evals = 0;
 };
 
@@ -78,7 +80,7 @@ int main(int argc, char** argv) {
   std::printf("rounding baseline at N = %g (%d repetition%s; times are medians in seconds)\n", hexes, repeat,
               repeat > 1 ? "s" : "");
   std::printf("%-34s %6s %4s %6s %5s %5s %5s %7s %7s %7s %7s %7s %7s%s\n", "file", "tets", "ints", "hexes", "inv0",
-              "inv", "valid", "constr", "round", "stiff", "barrier", "total", "cpu", coarsest ? "  coarsest(evals)" : "");
+              "inv", "valid", "constr", "round", "stiff", "barrier", "total", "cpu", coarsest ? "  coarsest valid: hexes (target, evaluations)" : "");
   std::vector<Row> rows;
   for (const fs::path& f : files) {
     auto pm = load_param_mesh(f.string());
@@ -115,22 +117,25 @@ int main(int argc, char** argv) {
     if (failed) continue;
     if (coarsest) {
       RoundingOptions c = o;
+      std::map<double, std::int64_t> hexes_at;
       const CoarsestSearch s = find_coarsest_valid(
           [&](double n) -> Result<bool> {
             c.scale = scale_for_hex_count(n, pa.parametric_volume);
             auto r = compute_rounding_igm(*pm, pa, c);
             if (!r) return r.error();
+            hexes_at[n] = r->report.hexes;
             return r->report.valid_igm;
           },
           1, 1e5, 0.05);
-      row.coarsest = s.hexes;
+      row.coarsest = s.hexes > 0 ? static_cast<double>(hexes_at[s.hexes]) : 0;
+      row.coarsest_target = s.hexes;
       row.coarsest_evals = s.evaluations;
     }
     auto st = [&](const char* k) { return row.stage.count(k) ? median(row.stage[k]) : 0.0; };
     std::printf("%-34s %6d %4d %6d %5d %5d %5s %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f", row.name.c_str(), row.tets,
                 row.ints, row.hexes, row.inv_before, row.inv_after, row.valid ? "yes" : "NO", st("constraints"),
                 st("rounding"), st("stiffening"), st("barrier"), median(row.total), median(row.cpu));
-    if (coarsest) std::printf("  %8.0f (%d)", row.coarsest, row.coarsest_evals);
+    if (coarsest) std::printf("  %8.0f (N=%.0f, %d evals)", row.coarsest, row.coarsest_target, row.coarsest_evals);
     std::printf("\n");
     std::fflush(stdout);
     rows.push_back(std::move(row));

@@ -12,7 +12,8 @@
 namespace hexquant::igm {
 namespace {
 
-constexpr double kTheta = 0.5;  // shape / volume balance of the reference implementation
+constexpr double kTheta = 0.5;   // shape / volume balance of the reference implementation
+constexpr double kMinEps = 1e-9;  // floor of the regularization e0
 
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
@@ -107,10 +108,10 @@ BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<
                         const InjectivityOptions& options, const Logger& log) {
   const int nt = data.n_tets();
   const int n = map.n_active();
-  std::vector<double> weight(nt);
-  double total = 0;
-  for (int t = 0; t < nt; ++t) total += data.target_volume[t];
-  for (int t = 0; t < nt; ++t) weight[t] = data.target_volume[t] / total;
+  // Every tet counts equally: f_eps is scale invariant (J is relative to the target), and the
+  // seamless maps we get contain parametric slivers (relative volume 1e-8 and less) that a
+  // volume weighting would leave without any barrier force.
+  const std::vector<double> weight(nt, 1.0 / nt);
   // Tets whose corners do not depend on any active variable cannot move: they are left out of
   // the stopping test (a forced inversion is reported by the exact check, not chased here).
   std::vector<char> forced(nt, 1);
@@ -216,17 +217,20 @@ BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<
     }
     log.verbose("igm: barrier outer " + std::to_string(outer) + ": eps " + std::to_string(eps) +
                 ", energy " + std::to_string(e) + ", min det " + std::to_string(out.min_det));
-    // Give up when neither the number of inverted tets nor the minimum determinant improves
-    // (typically an infeasible integer assignment: a forced collapse).
+    // When neither the number of inverted tets nor the minimum determinant improves, the
+    // minimizer of f_eps is slightly inverted (|D| < eps, where f_eps is no barrier yet):
+    // sharpen eps; give up only when eps is at its floor (typically an infeasible assignment).
     const int bad = count_bad(x);
-    if (bad < best_bad || out.min_det > best_dmin + 1e-3) {
+    if (bad < best_bad || out.min_det > best_dmin + std::max(0.01 * std::fabs(best_dmin), 1e-6)) {
       best_bad = std::min(best_bad, bad);
       best_dmin = std::max(best_dmin, out.min_det);
       stalled = 0;
-    } else if (++stalled >= 8 && bad > 0) {
-      break;
+    } else if (++stalled >= 3 && bad > 0) {
+      if (e0 <= kMinEps) break;
+      e0 = std::max(0.1 * e0, kMinEps);
+      stalled = 0;
     }
-    if (outer % 10 == 9) e0 = std::max(e0 / 2, 1e-8);
+    if (outer % 10 == 9) e0 = std::max(e0 / 2, kMinEps);
   }
   int n_forced = 0;
   for (int t = 0; t < nt; ++t) n_forced += forced[t];
