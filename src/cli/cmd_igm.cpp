@@ -13,7 +13,7 @@ namespace {
 
 struct IgmCliOptions {
   CommonOptions common;
-  std::string input, output, constraints, quantizer = "rounding";
+  std::string input, output, constraints, quantizer;  // quantizer "" = qgp iff --constraints
   double hexes = 0, scale = 0;
   bool check = false, exact = false;
   int stiffening = -1;
@@ -70,9 +70,10 @@ int run_check(const IgmCliOptions& o) {
   return c.valid ? kOk : kCheckFailed;
 }
 
-int run_compute(const IgmCliOptions& o) {
+int run_compute(IgmCliOptions o) {
   Stopwatch total;
   const Logger log = o.common.logger();
+  if (o.quantizer.empty()) o.quantizer = o.constraints.empty() ? "rounding" : "qgp";
   const bool qgp = o.quantizer == "qgp";
   if (qgp && o.constraints.empty()) {
     return report_error(make_error(ErrorCode::Usage,
@@ -210,13 +211,14 @@ void register_igm(CLI::App& app, Commands& commands) {
       ->check(CLI::PositiveNumber)
       ->excludes(hexes);
   cmd->add_option("--quantizer", o->quantizer,
-                  "qgp: impose the path constraints of --constraints; rounding: the baseline")
+                  "qgp: impose the path constraints of --constraints; rounding: the baseline "
+                  "(default: qgp if --constraints is given, else rounding)")
       ->check(CLI::IsMember({"qgp", "rounding"}));
   cmd->add_option("--constraints", o->constraints,
                   "Path-constraint file (format: see README, 'hexquant-path-constraints 1'); its "
                   "scale is used unless --scale/--hexes is given")
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", o->output, "Write the integer-grid map here (.hexex)");
+  cmd->add_option("-o,--output", o->output, "Write the integer-grid map here (.hexex); without -o nothing is written");
   cmd->add_flag("--exact", o->exact, "Write exact rational parameters p/q (default: doubles)");
   cmd->add_option("--stiffening", o->stiffening, "Stiffening iterations (default 30)")
       ->check(CLI::NonNegativeNumber);
