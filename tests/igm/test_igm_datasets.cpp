@@ -100,5 +100,27 @@ TEST(IgmDatasets, QuantizedMapReproducesGivenIntegers) {
   }
 }
 
+// An integer-grid map (made by another tool, per-tet charts) rounded at scale 1: every integer is
+// already integral, so the baseline keeps the map's grid and hex count.
+TEST(IgmDatasets, RoundingAnIntegerGridMapKeepsItsGrid) {
+  HEXQUANT_REQUIRE_DATA();
+  for (const char* name : {"hand_q", "fancy_ring_q"}) {
+    auto pm = load_param_mesh(test::data_path(std::string("mc3d-tests/") + name + ".hexex"));
+    ASSERT_TRUE(pm.ok());
+    const ParamAnalysis pa = analyze(*pm);
+    const IgmCheck in = check_integer_grid_map(*pm, pa);
+    ASSERT_TRUE(in.valid);
+    RoundingOptions o;
+    o.scale = 1;
+    o.injectivity.stiffening_iterations = 3;
+    auto r = compute_rounding_igm(*pm, pa, o);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(r->report.valid_igm) << name << ": " << r->report.check.reason;
+    EXPECT_EQ(r->report.volume, in.volume) << name;
+    EXPECT_EQ(r->report.inverted_tets_before, 0) << name;
+    EXPECT_LT(r->report.cut_faces, pa.non_identity_transitions()) << name;  // re-charted
+  }
+}
+
 }  // namespace
 }  // namespace hexquant
