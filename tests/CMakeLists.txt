@@ -27,4 +27,4 @@ hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp 
   DEPS hexquant::param)
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
 hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/test_elimination.cpp
-  igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp DEPS hexquant::igm)
+  igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp DEPS hexquant::igm)
