@@ -6,7 +6,10 @@
 // the quantizer).
 //
 //   bench_igm [--hexes N] [--repeat R] [--filter SUBSTRING] [--stiffening K] [--coarsest]
+//   bench_igm --scaling [--repeat R]     cost per tet of the quantized map on growing boxes
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <ctime>
@@ -46,12 +49,115 @@ struct Row {
   int coarsest_evals = 0;
 };
 
+// The unit-lattice box of n^3 cubes (6 Kuhn tets each) with the map u = 1.3 x, and path
+// constraints from the corner (0,0,0) to its three neighbours along the box edges.
+struct ScalingCase {
+  ParamMesh pm;
+  PathConstraintSet pcs;
+};
+
+ScalingCase scaling_case(int n) {
+  auto id = [n](int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); };
+  std::vector<Vec3d> pos((n + 1) * (n + 1) * (n + 1));
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) pos[id(i, j, k)] = Vec3d(i, j, k);
+  const int perm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  std::vector<Tet> tets;
+  std::vector<Vec3Q> chart;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        for (const auto& p : perm) {
+          std::array<int, 3> c{i, j, k};
+          std::array<int, 4> v{};
+          v[0] = id(c[0], c[1], c[2]);
+          for (int s = 0; s < 3; ++s) {
+            ++c[p[s]];
+            v[s + 1] = id(c[0], c[1], c[2]);
+          }
+          const Vec3d a = pos[v[0]], b = pos[v[1]], cc = pos[v[2]], d = pos[v[3]];
+          if (det3(b - a, cc - a, d - a) < 0) std::swap(v[2], v[3]);
+          tets.push_back({v[0], v[1], v[2], v[3]});
+          for (int q : v)
+            chart.emplace_back(Rational(13 * static_cast<long>(pos[q][0]), 10), Rational(13 * static_cast<long>(pos[q][1]), 10),
+                               Rational(13 * static_cast<long>(pos[q][2]), 10));
+        }
+  for (auto& x : chart)
+    for (int k = 0; k < 3; ++k) x[k].canonicalize();
+  ScalingCase sc{std::move(make_param_mesh(pos, tets, chart)).value(), {}};
+  const TetMesh& m = sc.pm.mesh;
+  auto path = [&](int from, int to) {
+    std::vector<int> parent(m.n_tets(), -1), out;
+    std::vector<char> seen(m.n_tets(), 0);
+    std::vector<int> queue{from};
+    seen[from] = 1;
+    for (std::size_t q = 0; q < queue.size(); ++q)
+      for (int i = 0; i < 4; ++i) {
+        const int h = m.tet_halfface(queue[q], i), nb = m.halfface_tet(h ^ 1);
+        if (nb < 0 || seen[nb]) continue;
+        seen[nb] = 1;
+        parent[nb] = h;
+        queue.push_back(nb);
+      }
+    for (int t = to; t != from; t = m.halfface_tet(parent[t])) out.push_back(parent[t]);
+    std::reverse(out.begin(), out.end());
+    return out;
+  };
+  sc.pcs.root_vertex = 0;
+  sc.pcs.root_tet = m.vertex_tets(0)[0];
+  sc.pcs.scale = 1;
+  const int len = static_cast<int>(std::lround(1.3 * n));
+  const int corners[3] = {id(n, 0, 0), id(0, n, 0), id(0, 0, n)};
+  for (int a = 0; a < 3; ++a) {
+    PathConstraint c;
+    c.vertex_from = 0;
+    c.tet_from = sc.pcs.root_tet;
+    c.vertex_to = corners[a];
+    c.tet_to = m.vertex_tets(corners[a])[0];
+    c.halffaces = path(c.tet_from, c.tet_to);
+    c.offset = Vec3i(a == 0 ? len : 0, a == 1 ? len : 0, a == 2 ? len : 0);
+    sc.pcs.constraints.push_back(std::move(c));
+  }
+  return sc;
+}
+
+// Cost per tet of the quantized map on growing boxes (linear growth expected).
+int run_scaling(int repeat) {
+  std::printf("quantized map on lattice boxes (%d repetition%s; medians)\n", repeat, repeat > 1 ? "s" : "");
+  std::printf("%6s %8s %9s %9s %9s %9s %12s\n", "n", "tets", "constr", "solve", "recover", "cpu", "us cpu/tet");
+  for (int n : {6, 12, 18, 24}) {
+    const ScalingCase sc = scaling_case(n);
+    const ParamAnalysis pa = analyze(sc.pm);
+    std::vector<double> constr, solve, rec, cpu;
+    for (int r = 0; r < repeat; ++r) {
+      IgmOptions o;
+      const std::clock_t c0 = std::clock();
+      auto res = compute_integer_grid_map(sc.pm, pa, sc.pcs, o);
+      cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
+      if (!res || !res->report.valid_igm) {
+        std::printf("n = %d: %s\n", n, res ? "not valid" : res.error().message.c_str());
+        return 5;
+      }
+      for (const StageTime& s : res->report.stages) {
+        if (s.name == "constraints") constr.push_back(s.seconds);
+        if (s.name == "solve+stiffening") solve.push_back(s.seconds);
+        if (s.name == "recovery+check") rec.push_back(s.seconds);
+      }
+    }
+    const int nt = sc.pm.mesh.n_tets();
+    std::printf("%6d %8d %9.3f %9.3f %9.3f %9.3f %12.1f\n", n, nt, median(constr), median(solve), median(rec),
+                median(cpu), 1e6 * median(cpu) / nt);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   double hexes = 1000;
   int repeat = 1, stiffening = -1;
-  bool coarsest = false;
+  bool coarsest = false, scaling = false;
   std::string filter;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -61,11 +167,14 @@ int main(int argc, char** argv) {
     else if (a == "--filter") filter = next();
     else if (a == "--stiffening") stiffening = std::atoi(next().c_str());
     else if (a == "--coarsest") coarsest = true;
+    else if (a == "--scaling") scaling = true;
     else {
-      std::fprintf(stderr, "usage: bench_igm [--hexes N] [--repeat R] [--filter S] [--stiffening K] [--coarsest]\n");
+      std::fprintf(stderr, "usage: bench_igm [--hexes N] [--repeat R] [--filter S] [--stiffening K] [--coarsest] "
+                           "[--scaling]\n");
       return 64;
     }
   }
+  if (scaling) return run_scaling(repeat);
   const fs::path root = fs::path(HEXQUANT_DATA_DIR) / "mc3d-samples";
   if (!fs::is_directory(root)) {
     std::fprintf(stderr, "bench_igm: %s not found\n", root.c_str());
