@@ -294,12 +294,16 @@ bool QuadraticProblem::solve_cg(const std::vector<char>& held, const std::vector
 namespace {
 
 Eigen::Matrix3d relative_jacobian(const TetData& data, int t, const std::vector<double>& x) {
+  // J = sum_{i>=1} (X_i - X_0) b_i^T (b_0 = -sum b_i): differences first, because slivers of the
+  // seamless map have huge b_i and absolute coordinates would cancel catastrophically.
   Eigen::Matrix3d j = Eigen::Matrix3d::Zero();
   const auto& var = data.var[t];
   const auto& b = data.jac[t];
-  for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 3; ++k)
-      for (int l = 0; l < 3; ++l) j(k, l) += x[var[3 * i + k]] * b[3 * i + l];
+  for (int i = 1; i < 4; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double d = x[var[3 * i + k]] - x[var[k]];
+      for (int l = 0; l < 3; ++l) j(k, l) += d * b[3 * i + l];
+    }
   return j;
 }
 
