@@ -12,8 +12,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -80,7 +80,8 @@ ScalingCase scaling_case(int n) {
           if (det3(b - a, cc - a, d - a) < 0) std::swap(v[2], v[3]);
           tets.push_back({v[0], v[1], v[2], v[3]});
           for (int q : v)
-            chart.emplace_back(Rational(13 * static_cast<long>(pos[q][0]), 10), Rational(13 * static_cast<long>(pos[q][1]), 10),
+            chart.emplace_back(Rational(13 * static_cast<long>(pos[q][0]), 10),
+                               Rational(13 * static_cast<long>(pos[q][1]), 10),
                                Rational(13 * static_cast<long>(pos[q][2]), 10));
         }
   for (auto& x : chart)
@@ -124,8 +125,10 @@ ScalingCase scaling_case(int n) {
 
 // Cost per tet of the quantized map on growing boxes (linear growth expected).
 int run_scaling(int repeat) {
-  std::printf("quantized map on lattice boxes (%d repetition%s; medians)\n", repeat, repeat > 1 ? "s" : "");
-  std::printf("%6s %8s %9s %9s %9s %9s %12s\n", "n", "tets", "constr", "solve", "recover", "cpu", "us cpu/tet");
+  std::printf("quantized map on lattice boxes (%d repetition%s; medians)\n", repeat,
+              repeat > 1 ? "s" : "");
+  std::printf("%6s %8s %9s %9s %9s %9s %12s\n", "n", "tets", "constr", "solve", "recover", "cpu",
+              "us cpu/tet");
   for (int n : {6, 12, 18, 24}) {
     const ScalingCase sc = scaling_case(n);
     const ParamAnalysis pa = analyze(sc.pm);
@@ -146,8 +149,8 @@ int run_scaling(int repeat) {
       }
     }
     const int nt = sc.pm.mesh.n_tets();
-    std::printf("%6d %8d %9.3f %9.3f %9.3f %9.3f %12.1f\n", n, nt, median(constr), median(solve), median(rec),
-                median(cpu), 1e6 * median(cpu) / nt);
+    std::printf("%6d %8d %9.3f %9.3f %9.3f %9.3f %12.1f\n", n, nt, median(constr), median(solve),
+                median(rec), median(cpu), 1e6 * median(cpu) / nt);
   }
   return 0;
 }
@@ -162,15 +165,23 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
-    if (a == "--hexes") hexes = std::atof(next().c_str());
-    else if (a == "--repeat") repeat = std::max(1, std::atoi(next().c_str()));
-    else if (a == "--filter") filter = next();
-    else if (a == "--stiffening") stiffening = std::atoi(next().c_str());
-    else if (a == "--coarsest") coarsest = true;
-    else if (a == "--scaling") scaling = true;
+    if (a == "--hexes")
+      hexes = std::atof(next().c_str());
+    else if (a == "--repeat")
+      repeat = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--filter")
+      filter = next();
+    else if (a == "--stiffening")
+      stiffening = std::atoi(next().c_str());
+    else if (a == "--coarsest")
+      coarsest = true;
+    else if (a == "--scaling")
+      scaling = true;
     else {
-      std::fprintf(stderr, "usage: bench_igm [--hexes N] [--repeat R] [--filter S] [--stiffening K] [--coarsest] "
-                           "[--scaling]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_igm [--hexes N] [--repeat R] [--filter S] [--stiffening K] [--coarsest] "
+          "[--scaling]\n");
       return 64;
     }
   }
@@ -186,10 +197,11 @@ int main(int argc, char** argv) {
       files.push_back(e.path());
   std::sort(files.begin(), files.end());
 
-  std::printf("rounding baseline at N = %g (%d repetition%s; times are medians in seconds)\n", hexes, repeat,
-              repeat > 1 ? "s" : "");
-  std::printf("%-34s %6s %4s %6s %5s %5s %5s %7s %7s %7s %7s %7s %7s%s\n", "file", "tets", "ints", "hexes", "inv0",
-              "inv", "valid", "constr", "round", "stiff", "barrier", "total", "cpu", coarsest ? "  coarsest valid: hexes (target, evaluations)" : "");
+  std::printf("rounding baseline at N = %g (%d repetition%s; times are medians in seconds)\n",
+              hexes, repeat, repeat > 1 ? "s" : "");
+  std::printf("%-34s %6s %4s %6s %5s %5s %5s %7s %7s %7s %7s %7s %7s%s\n", "file", "tets", "ints",
+              "hexes", "inv0", "inv", "valid", "constr", "round", "stiff", "barrier", "total",
+              "cpu", coarsest ? "  coarsest valid: hexes (target, evaluations)" : "");
   std::vector<Row> rows;
   for (const fs::path& f : files) {
     auto pm = load_param_mesh(f.string());
@@ -241,10 +253,13 @@ int main(int argc, char** argv) {
       row.coarsest_evals = s.evaluations;
     }
     auto st = [&](const char* k) { return row.stage.count(k) ? median(row.stage[k]) : 0.0; };
-    std::printf("%-34s %6d %4d %6d %5d %5d %5s %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f", row.name.c_str(), row.tets,
-                row.ints, row.hexes, row.inv_before, row.inv_after, row.valid ? "yes" : "NO", st("constraints"),
-                st("rounding"), st("stiffening"), st("barrier"), median(row.total), median(row.cpu));
-    if (coarsest) std::printf("  %8.0f (N=%.0f, %d evals)", row.coarsest, row.coarsest_target, row.coarsest_evals);
+    std::printf("%-34s %6d %4d %6d %5d %5d %5s %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f",
+                row.name.c_str(), row.tets, row.ints, row.hexes, row.inv_before, row.inv_after,
+                row.valid ? "yes" : "NO", st("constraints"), st("rounding"), st("stiffening"),
+                st("barrier"), median(row.total), median(row.cpu));
+    if (coarsest)
+      std::printf("  %8.0f (N=%.0f, %d evals)", row.coarsest, row.coarsest_target,
+                  row.coarsest_evals);
     std::printf("\n");
     std::fflush(stdout);
     rows.push_back(std::move(row));
@@ -259,10 +274,14 @@ int main(int argc, char** argv) {
     cpus.push_back(median(r.cpu));
     per_tet.push_back(1e6 * median(r.cpu) / r.tets);
   }
-  std::printf("\nvalid integer-grid maps: %d / %zu (%.0f%%); inverted tets after rounding in %d files, repaired in %d\n",
-              valid, rows.size(), rows.empty() ? 0.0 : 100.0 * valid / rows.size(), before, repaired);
-  std::printf("median wall %.2f s, median cpu %.2f s, median %.0f us cpu per tet (wall clock is inflated on a "
-              "loaded machine; times in the table are wall clock)\n",
-              median(totals), median(cpus), median(per_tet));
+  std::printf(
+      "\nvalid integer-grid maps: %d / %zu (%.0f%%); inverted tets after rounding in %d files, "
+      "repaired in %d\n",
+      valid, rows.size(), rows.empty() ? 0.0 : 100.0 * valid / rows.size(), before, repaired);
+  std::printf(
+      "median wall %.2f s, median cpu %.2f s, median %.0f us cpu per tet (wall clock is inflated "
+      "on a "
+      "loaded machine; times in the table are wall clock)\n",
+      median(totals), median(cpus), median(per_tet));
   return 0;
 }

@@ -39,7 +39,9 @@ Json check_json(const IgmCheck& c) {
   return j;
 }
 
-void row(const char* k, const std::string& v) { std::printf("  %-30s %s\n", k, v.c_str()); }
+void row(const char* k, const std::string& v) {
+  std::printf("  %-30s %s\n", k, v.c_str());
+}
 
 int run_check(const IgmCliOptions& o) {
   Stopwatch sw;
@@ -82,8 +84,9 @@ int run_compute(IgmCliOptions o) {
                         o.common);
   }
   if (!qgp && !(o.hexes > 0) && !(o.scale > 0)) {
-    return report_error(make_error(ErrorCode::Usage, "--quantizer rounding needs --hexes N or --scale s"),
-                        o.common);
+    return report_error(
+        make_error(ErrorCode::Usage, "--quantizer rounding needs --hexes N or --scale s"),
+        o.common);
   }
   Stopwatch sw;
   auto pm = load_param_mesh(o.input);
@@ -169,15 +172,18 @@ int run_compute(IgmCliOptions o) {
     print_json(j);
   } else {
     std::printf("%s (quantizer %s, scale %.6g)\n", o.input.c_str(), o.quantizer.c_str(), r.scale);
-    for (auto& [k, v] : stages.items()) row(("time " + k).c_str(), std::to_string(v.get<double>()) + " s");
+    for (auto& [k, v] : stages.items())
+      row(("time " + k).c_str(), std::to_string(v.get<double>()) + " s");
     row("hexes (quantized volume)", std::to_string(r.hexes));
     row("integer unknowns", std::to_string(r.integer_unknowns));
     row("inverted tets before repair", std::to_string(r.inverted_tets_before));
-    row("inverted tets after repair", std::to_string(r.inverted_tets) + " (" + std::to_string(r.collapsed_tets) +
+    row("inverted tets after repair", std::to_string(r.inverted_tets) + " (" +
+                                          std::to_string(r.collapsed_tets) +
                                           " collapsed onto a grid plane)");
-    row("stiffening / barrier iters", std::to_string(r.stiffening_iterations) + " / " +
-                                          std::to_string(r.barrier_iterations));
-    row("min / mean det J (normalized)", std::to_string(r.min_det) + " / " + std::to_string(r.mean_det));
+    row("stiffening / barrier iters",
+        std::to_string(r.stiffening_iterations) + " / " + std::to_string(r.barrier_iterations));
+    row("min / mean det J (normalized)",
+        std::to_string(r.min_det) + " / " + std::to_string(r.mean_det));
     row("valid integer-grid map", r.valid_igm ? "yes" : "no (" + r.check.reason + ")");
     row("seconds", std::to_string(j["seconds"].get<double>()));
   }
@@ -193,11 +199,12 @@ int run_compute(IgmCliOptions o) {
 void register_igm(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<IgmCliOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "igm", "Compute an integer-grid map (paper Sec. 6) from an exact seamless map: quantized "
-             "from path constraints (--quantizer qgp --constraints FILE) or by the classical "
-             "incremental rounding baseline (--quantizer rounding); or --check a .hexex against "
-             "Def. 3. Exit code 1 if the result (or the checked file) is not a valid integer-grid "
-             "map; the map is still written.");
+      "igm",
+      "Compute an integer-grid map (paper Sec. 6) from an exact seamless map: quantized "
+      "from path constraints (--quantizer qgp --constraints FILE) or by the classical "
+      "incremental rounding baseline (--quantizer rounding); or --check a .hexex against "
+      "Def. 3. Exit code 1 if the result (or the checked file) is not a valid integer-grid "
+      "map; the map is still written.");
   cmd->add_option("FILE", o->input, "Input .hexex file (exact seamless map, or the map to check)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -218,7 +225,8 @@ void register_igm(CLI::App& app, Commands& commands) {
                   "Path-constraint file (format: see README, 'hexquant-path-constraints 1'); its "
                   "scale is used unless --scale/--hexes is given")
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", o->output, "Write the integer-grid map here (.hexex); without -o nothing is written");
+  cmd->add_option("-o,--output", o->output,
+                  "Write the integer-grid map here (.hexex); without -o nothing is written");
   cmd->add_flag("--exact", o->exact, "Write exact rational parameters p/q (default: doubles)");
   cmd->add_option("--stiffening", o->stiffening, "Stiffening iterations (default 30)")
       ->check(CLI::NonNegativeNumber);

@@ -12,7 +12,7 @@
 namespace hexquant::igm {
 namespace {
 
-constexpr double kTheta = 0.5;   // shape / volume balance of the reference implementation
+constexpr double kTheta = 0.5;    // shape / volume balance of the reference implementation
 constexpr double kMinEps = 1e-9;  // floor of the regularization e0
 
 using Vec9 = Eigen::Matrix<double, 9, 1>;
@@ -70,7 +70,8 @@ void derivatives(const Eigen::Matrix3d& j, double eps, Vec9& grad, Mat9& hess) {
   const double gd = -(2.0 / 3.0) * (1 - kTheta) * f2 * c.d1 / (c23 * c.v) +
                     kTheta * (2 * d / c.v - (d * d + 1) * c.d1 / (c.v * c.v));
   const double gdd =
-      (1 - kTheta) * f2 * ((10.0 / 9.0) * c.d1 * c.d1 / (c23 * c.v * c.v) - (2.0 / 3.0) * c.d2 / (c23 * c.v)) +
+      (1 - kTheta) * f2 *
+          ((10.0 / 9.0) * c.d1 * c.d1 / (c23 * c.v * c.v) - (2.0 / 3.0) * c.d2 / (c23 * c.v)) +
       kTheta * (2 / c.v - 4 * d * c.d1 / (c.v * c.v) - (d * d + 1) * c.d2 / (c.v * c.v) +
                 2 * (d * d + 1) * c.d1 * c.d1 / (c.v * c.v * c.v));
   Vec9 gF, gD;
@@ -165,7 +166,8 @@ BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<
     const double eps = dmin > 0 ? e0 : std::sqrt(e0 * e0 + 0.04 * dmin * dmin);
     double e = energy(x, eps);
     // Stop once injective and converged (or a few outer iterations after becoming injective).
-    if (valid && (std::fabs(prev_energy - e) < 1e-5 * std::fabs(e) || outer >= valid_since + 3)) break;
+    if (valid && (std::fabs(prev_energy - e) < 1e-5 * std::fabs(e) || outer >= valid_since + 3))
+      break;
     prev_energy = e;
     for (int step = 0; step < options.barrier_newton_steps; ++step) {
       assembler.assemble(

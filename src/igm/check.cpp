@@ -9,7 +9,9 @@
 namespace hexquant {
 namespace {
 
-bool is_integer(const Rational& q) { return q.get_den() == 1; }
+bool is_integer(const Rational& q) {
+  return q.get_den() == 1;
+}
 
 int constant_axis(const Vec3Q& a, const Vec3Q& b, const Vec3Q& c) {
   int n = 0, which = -1;
@@ -66,7 +68,8 @@ IgmCheck check_integer_grid_map(const ParamMesh& pm, const ParamAnalysis& pa,
       if (first < 0 || f < first) first = f;
     }
   }
-  if (first >= 0) note("the transition of face " + std::to_string(first) + " has a fractional translation");
+  if (first >= 0)
+    note("the transition of face " + std::to_string(first) + " has a fractional translation");
 
   c.unaligned_boundary_faces = static_cast<int>(pa.unaligned_boundary_faces.size());
   if (c.unaligned_boundary_faces)
@@ -94,7 +97,8 @@ IgmCheck check_integer_grid_map(const ParamMesh& pm, const ParamAnalysis& pa,
   }
   c.undecided_edges = static_cast<int>(pa.undecided_edges.size());
   if (c.undecided_edges)
-    note("edge " + std::to_string(pa.undecided_edges[0]) + " cannot be classified (inverted tets around it)");
+    note("edge " + std::to_string(pa.undecided_edges[0]) +
+         " cannot be classified (inverted tets around it)");
 
   c.inverted_tets = pa.inverted_tets;
   c.degenerate_tets = pa.degenerate_tets;

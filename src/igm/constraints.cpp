@@ -2,12 +2,12 @@
 // Path constraints (eq. 13): validation against a mesh, exact residuals, and the text format
 // documented in igm.h.
 #include <charconv>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
-#include "io/hexex.h"
 #include "igm/igm.h"
+#include "io/hexex.h"
 
 namespace hexquant {
 namespace {
@@ -39,7 +39,9 @@ std::vector<Token> tokenize(std::string_view s) {
       ++i;
     } else {
       const std::size_t j = i;
-      while (i < s.size() && s[i] != '\n' && s[i] != ' ' && s[i] != '\t' && s[i] != '\r' && s[i] != '#') ++i;
+      while (i < s.size() && s[i] != '\n' && s[i] != ' ' && s[i] != '\t' && s[i] != '\r' &&
+             s[i] != '#')
+        ++i;
       out.push_back({s.substr(j, i - j), line});
     }
   }
@@ -48,9 +50,11 @@ std::vector<Token> tokenize(std::string_view s) {
 
 class Reader {
  public:
-  Reader(std::vector<Token> tokens, std::string name) : tokens_(std::move(tokens)), name_(std::move(name)) {}
+  Reader(std::vector<Token> tokens, std::string name)
+      : tokens_(std::move(tokens)), name_(std::move(name)) {}
   Error error(const std::string& what) const {
-    const int line = pos_ < tokens_.size() ? tokens_[pos_].line : (tokens_.empty() ? 1 : tokens_.back().line);
+    const int line =
+        pos_ < tokens_.size() ? tokens_[pos_].line : (tokens_.empty() ? 1 : tokens_.back().line);
     return make_error(ErrorCode::MalformedInput, name_ + ":" + std::to_string(line) + ": " + what);
   }
   bool at_end() const { return pos_ >= tokens_.size(); }
@@ -101,32 +105,37 @@ class Reader {
 Result<bool> validate_path_constraints(const ParamMesh& pm, const PathConstraintSet& pcs) {
   const TetMesh& m = pm.mesh;
   auto tet_ok = [&](int t) { return t >= 0 && t < m.n_tets(); };
-  auto in_tet = [&](int v, int t) { return v >= 0 && v < m.n_vertices() && m.local_vertex(t, v) >= 0; };
+  auto in_tet = [&](int v, int t) {
+    return v >= 0 && v < m.n_vertices() && m.local_vertex(t, v) >= 0;
+  };
   if (!tet_ok(pcs.root_tet) || !in_tet(pcs.root_vertex, pcs.root_tet)) {
-    return make_error(ErrorCode::InvalidInput, "path constraints: the root vertex " +
-                                                   std::to_string(pcs.root_vertex) +
-                                                   " is not a vertex of root tet " +
-                                                   std::to_string(pcs.root_tet));
+    return make_error(ErrorCode::InvalidInput,
+                      "path constraints: the root vertex " + std::to_string(pcs.root_vertex) +
+                          " is not a vertex of root tet " + std::to_string(pcs.root_tet));
   }
   for (std::size_t i = 0; i < pcs.constraints.size(); ++i) {
     const PathConstraint& c = pcs.constraints[i];
     const int id = static_cast<int>(i);
     if (!tet_ok(c.tet_from) || !tet_ok(c.tet_to)) return bad(id, "tet index out of range");
     if (!in_tet(c.vertex_from, c.tet_from))
-      return bad(id, "vertex " + std::to_string(c.vertex_from) + " is not in tet " + std::to_string(c.tet_from));
+      return bad(id, "vertex " + std::to_string(c.vertex_from) + " is not in tet " +
+                         std::to_string(c.tet_from));
     if (!in_tet(c.vertex_to, c.tet_to))
-      return bad(id, "vertex " + std::to_string(c.vertex_to) + " is not in tet " + std::to_string(c.tet_to));
+      return bad(id, "vertex " + std::to_string(c.vertex_to) + " is not in tet " +
+                         std::to_string(c.tet_to));
     int t = c.tet_from;
     for (int h : c.halffaces) {
-      if (h < 0 || h >= m.n_halffaces()) return bad(id, "half-face " + std::to_string(h) + " out of range");
+      if (h < 0 || h >= m.n_halffaces())
+        return bad(id, "half-face " + std::to_string(h) + " out of range");
       if (m.halfface_tet(h) != t)
-        return bad(id, "half-face " + std::to_string(h) + " is not a half-face of tet " + std::to_string(t) +
-                           " (the tet the path has reached)");
+        return bad(id, "half-face " + std::to_string(h) + " is not a half-face of tet " +
+                           std::to_string(t) + " (the tet the path has reached)");
       t = m.halfface_tet(h ^ 1);
       if (t < 0) return bad(id, "half-face " + std::to_string(h) + " is on the boundary");
     }
     if (t != c.tet_to)
-      return bad(id, "the path ends in tet " + std::to_string(t) + ", not in tet_to " + std::to_string(c.tet_to));
+      return bad(id, "the path ends in tet " + std::to_string(t) + ", not in tet_to " +
+                         std::to_string(c.tet_to));
   }
   return true;
 }
@@ -138,8 +147,8 @@ std::vector<Vec3Q> path_constraint_residuals(const ParamMesh& pm, const ParamAna
   for (const PathConstraint& c : pcs.constraints) {
     Transition tau = Transition::identity();
     for (int h : c.halffaces) tau = tau.then(pa.transition(h));
-    Vec3Q r = pm.param_of(c.tet_to, c.vertex_to) - tau.apply(pm.param_of(c.tet_from, c.vertex_from)) -
-              Vec3Q::from(c.offset);
+    Vec3Q r = pm.param_of(c.tet_to, c.vertex_to) -
+              tau.apply(pm.param_of(c.tet_from, c.vertex_from)) - Vec3Q::from(c.offset);
     for (int k = 0; k < 3; ++k)
       if (!c.constrained[k]) r[k] = 0;
     out.push_back(std::move(r));
@@ -151,8 +160,10 @@ Result<PathConstraintSet> parse_path_constraints(std::string_view text, const st
   Reader in(tokenize(text), name);
   PathConstraintSet pcs;
   std::int64_t version = 0;
-  if (!in.keyword(kMagic)) return in.error(std::string("expected '") + kMagic + "' (not a path-constraint file)");
-  if (!in.integer(version) || version != 1) return in.error("unsupported format version (expected 1)");
+  if (!in.keyword(kMagic))
+    return in.error(std::string("expected '") + kMagic + "' (not a path-constraint file)");
+  if (!in.integer(version) || version != 1)
+    return in.error("unsupported format version (expected 1)");
   if (!in.keyword("hexes") || !in.integer(pcs.hexes)) return in.error("expected 'hexes <integer>'");
   if (!in.keyword("scale") || !in.real(pcs.scale) || !(pcs.scale > 0))
     return in.error("expected 'scale <positive number>'");
@@ -162,7 +173,8 @@ Result<PathConstraintSet> parse_path_constraints(std::string_view text, const st
   if (!in.keyword("constraints") || !in.index(k)) return in.error("expected 'constraints <count>'");
   pcs.constraints.resize(k);
   for (PathConstraint& c : pcs.constraints) {
-    if (!in.index(c.vertex_from) || !in.index(c.tet_from) || !in.index(c.vertex_to) || !in.index(c.tet_to))
+    if (!in.index(c.vertex_from) || !in.index(c.tet_from) || !in.index(c.vertex_to) ||
+        !in.index(c.tet_to))
       return in.error("expected '<vertex_from> <tet_from> <vertex_to> <tet_to>'");
     for (int a = 0; a < 3; ++a) {
       std::int64_t o = 0;
@@ -206,8 +218,10 @@ std::string format_path_constraints(const PathConstraintSet& pcs) {
     o << c.vertex_from << " " << c.tet_from << " " << c.vertex_to << " " << c.tet_to << " ";
     for (int a = 0; a < 3; ++a) {
       o << " ";
-      if (c.constrained[static_cast<std::size_t>(a)]) o << c.offset[a];
-      else o << "*";
+      if (c.constrained[static_cast<std::size_t>(a)])
+        o << c.offset[a];
+      else
+        o << "*";
     }
     o << "  " << c.halffaces.size();
     for (int h : c.halffaces) o << " " << h;

@@ -62,7 +62,9 @@ struct ParityUnionFind {
   }
 };
 
-int halfface_of_tet(const TetMesh& m, int f, int t) { return m.halfface_tet(2 * f) == t ? 2 * f : 2 * f + 1; }
+int halfface_of_tet(const TetMesh& m, int f, int t) {
+  return m.halfface_tet(2 * f) == t ? 2 * f : 2 * f + 1;
+}
 
 }  // namespace
 

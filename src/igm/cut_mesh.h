@@ -20,8 +20,8 @@ struct CutMesh {
   std::unordered_map<int, Transition> cut_transition;
   /// Cut pieces: faces of S joined across edges where exactly two faces of S meet with the same
   /// consistently oriented transition. One translation unknown per piece.
-  std::vector<int> face_piece;              // per face, -1 if not in S
-  std::vector<std::int8_t> face_source;     // per face in S: (h & 1) of the piece's source side
+  std::vector<int> face_piece;               // per face, -1 if not in S
+  std::vector<std::int8_t> face_source;      // per face in S: (h & 1) of the piece's source side
   std::vector<Transition> piece_transition;  // source -> destination, working charts
   std::vector<int> piece_size;               // number of faces per piece
   /// Vertex copies: corners joined across faces not in S that contain the vertex.
@@ -29,7 +29,9 @@ struct CutMesh {
   std::vector<int> region_vertex;
   int n_regions() const { return static_cast<int>(region_vertex.size()); }
   int n_pieces() const { return static_cast<int>(piece_transition.size()); }
-  int region(int t, int local) const { return corner_region[4 * static_cast<std::size_t>(t) + local]; }
+  int region(int t, int local) const {
+    return corner_region[4 * static_cast<std::size_t>(t) + local];
+  }
   /// Rotation from the input chart of tet t into its working chart.
   Rotation rotation(int t) const { return chart_map[t].rotation; }
   /// Working-chart parameter of corner (t, local) of the input map.

@@ -31,8 +31,12 @@ void axpy(LinearExpr& a, const Rational& c, const LinearExpr& b, int skip) {
 }
 
 Eliminator::Eliminator(int n_vars)
-    : expr_(n_vars), eliminated_(n_vars, 0), class_(n_vars, 0), occurs_(n_vars),
-      acc_(n_vars), touched_(n_vars, 0) {}
+    : expr_(n_vars),
+      eliminated_(n_vars, 0),
+      class_(n_vars, 0),
+      occurs_(n_vars),
+      acc_(n_vars),
+      touched_(n_vars, 0) {}
 
 LinearExpr Eliminator::resolved(int var) const {
   if (eliminated_[var]) return expr_[var];

@@ -66,7 +66,8 @@ Result<StiffenOutcome> solve_stiffened(const TetData& data, const ReducedMap& ma
   for (int it = 0; it <= opt.stiffening_iterations; ++it) {
     qp.assemble(w);
     if (!qp.solve({}, {}, y)) {
-      if (it == 0) return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
+      if (it == 0)
+        return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
       break;
     }
     map.eval(y, x);
@@ -94,7 +95,8 @@ Result<IgmResult> finish(const ParamMesh& pm, const IgmSystem& sys, const TetDat
   Stopwatch sw;
   double zmax = 1;
   for (double v : z) {
-    if (!std::isfinite(v)) return make_error(ErrorCode::StageFailed, "igm: the solver produced a non-finite value");
+    if (!std::isfinite(v))
+      return make_error(ErrorCode::StageFailed, "igm: the solver produced a non-finite value");
     zmax = std::max(zmax, std::fabs(v));
   }
   const double grid = std::ldexp(1.0, std::ilogb(zmax) + 1 - 40);
@@ -222,8 +224,10 @@ Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnaly
     report.barrier_iterations = b.iterations;
     timer.lap("barrier");
   }
-  log.info("igm: " + std::to_string(report.inverted_tets_before) + " tets inverted after the "
-           "solve, " + std::to_string(st->inverted_best) + " after stiffening");
+  log.info("igm: " + std::to_string(report.inverted_tets_before) +
+           " tets inverted after the "
+           "solve, " +
+           std::to_string(st->inverted_best) + " after stiffening");
   report.expected_hexes = constraints.hexes;
   auto res = finish(pm, *sys, data, map.expand(y), std::move(report), options.check, stages);
   if (!res) return res;
@@ -307,7 +311,8 @@ Result<IgmResult> compute_rounding_igm(const ParamMesh& pm, const ParamAnalysis&
   for (int it = 0; it <= inj.stiffening_iterations; ++it) {
     qp.assemble(w);
     if (it == 0 || options.stiffen_around_rounding) {
-      if (!round_all()) return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
+      if (!round_all())
+        return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
     } else if (!qp.solve(held, value, y)) {
       break;
     }

@@ -48,13 +48,13 @@ struct IgmCheckOptions {
 /// Verdict of check_integer_grid_map. Every count is decided exactly.
 struct IgmCheck {
   bool valid = false;
-  int non_seamless_faces = 0;             // no Oct rotation + translation transition
-  int non_integer_transitions = 0;        // faces whose translation is not in Z^3
+  int non_seamless_faces = 0;       // no Oct rotation + translation transition
+  int non_integer_transitions = 0;  // faces whose translation is not in Z^3
   int unaligned_boundary_faces = 0;
-  int non_integer_boundary_faces = 0;     // aligned, but the constant coordinate is not an integer
+  int non_integer_boundary_faces = 0;  // aligned, but the constant coordinate is not an integer
   int unaligned_singular_edges = 0;
-  int non_integer_singular_edges = 0;     // a coordinate across the edge is not an integer
-  int undecided_edges = 0;                // singularity undecidable (inverted tets around it)
+  int non_integer_singular_edges = 0;          // a coordinate across the edge is not an integer
+  int undecided_edges = 0;                     // singularity undecidable (inverted tets around it)
   int inverted_tets = 0, degenerate_tets = 0;  // det J <= 0 (parametric)
   int unaligned_feature_elements = 0, non_integer_feature_elements = 0;
   Rational volume;     // exact parametric volume (= number of hexes of a valid IGM)
@@ -138,7 +138,7 @@ struct IgmReport {
   /// Independent integer unknowns (free integers under transitions and alignment alone): fixed
   /// by the path constraints (quantized) or rounded (baseline).
   int integer_unknowns = 0;
-  int rounding_batches = 0;   // baseline: batches in the final mixed-integer solve
+  int rounding_batches = 0;        // baseline: batches in the final mixed-integer solve
   int non_integer_dependents = 0;  // baseline: integer quantities left fractional by elimination
   double max_constraint_residual = 0;  // |offset - L(s u^in)| over path rows (sanity check §4.4)
   // Injectivity.
@@ -152,10 +152,10 @@ struct IgmReport {
   double min_det = 0, mean_det = 0;  // det(J_t M_t^-1), M_t = s J_t^in (1 = volume kept)
   double energy = 0;                 // sum_t vol_t ||J_t - M_t||^2 / sum_t vol_t ||M_t||^2
   // Output.
-  Rational volume;          // exact parametric volume of the map
-  std::int64_t hexes = 0;   // volume rounded to the nearest integer (exact count if valid)
+  Rational volume;                  // exact parametric volume of the map
+  std::int64_t hexes = 0;           // volume rounded to the nearest integer (exact count if valid)
   std::int64_t expected_hexes = 0;  // quantized: constraints.hexes (0 if not given)
-  bool double_exact = false;  // every parameter is exactly a double
+  bool double_exact = false;        // every parameter is exactly a double
   IgmCheck check;
   bool valid_igm = false;
   std::vector<StageTime> stages;
@@ -212,7 +212,7 @@ Result<bool> write_path_constraints(const std::string& path, const PathConstrain
 // Coarsest valid resolution (paper Table 2): binary search over the target hex count N.
 
 struct CoarsestSearch {
-  double hexes = 0;     // smallest target found valid (0 if none in range)
+  double hexes = 0;  // smallest target found valid (0 if none in range)
   int evaluations = 0;
   std::vector<std::pair<double, bool>> probes;  // (target, valid) in evaluation order
 };
@@ -221,6 +221,7 @@ struct CoarsestSearch {
 /// assuming validity is monotone in N; stops when hi / lo < 1 + rel_tolerance. `valid_at` errors
 /// count as invalid.
 CoarsestSearch find_coarsest_valid(const std::function<Result<bool>(double)>& valid_at, double lo,
-                                   double hi, double rel_tolerance = 0.05, int max_evaluations = 24);
+                                   double hi, double rel_tolerance = 0.05,
+                                   int max_evaluations = 24);
 
 }  // namespace hexquant

@@ -148,11 +148,14 @@ bool SpdSolver::factorize(const SpMat& a, bool new_pattern) {
   return impl_->llt.info() == Eigen::Success;
 }
 
-Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b) const { return impl_->llt.solve(b); }
+Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b) const {
+  return impl_->llt.solve(b);
+}
 
 // ---------------------------------------------------------------------------------------------
 
-ReducedAssembler::ReducedAssembler(const TetData& data, const ReducedMap& map, bool same_coordinate_only)
+ReducedAssembler::ReducedAssembler(const TetData& data, const ReducedMap& map,
+                                   bool same_coordinate_only)
     : data_(data), map_(map), same_coordinate_only_(same_coordinate_only) {
   const int n = map.n_active();
   std::vector<Eigen::Triplet<double>> trip;
@@ -165,7 +168,8 @@ ReducedAssembler::ReducedAssembler(const TetData& data, const ReducedMap& map, b
         for (int b = 0; b < 12; ++b) {
           if (same_coordinate_only && a % 3 != b % 3) continue;
           for (std::size_t p = map.begin(var[a]); p < map.end(var[a]); ++p)
-            for (std::size_t q = map.begin(var[b]); q < map.end(var[b]); ++q) emit(map.index(p), map.index(q));
+            for (std::size_t q = map.begin(var[b]); q < map.end(var[b]); ++q)
+              emit(map.index(p), map.index(q));
         }
     }
   };
@@ -198,13 +202,15 @@ void ReducedAssembler::assemble(const Local& local, double shift) {
     local(t, h, g);
     const auto& var = data_.var[t];
     for (int a = 0; a < 12; ++a) {
-      for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p) g_[map_.index(p)] += map_.coef(p) * g[a];
+      for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p)
+        g_[map_.index(p)] += map_.coef(p) * g[a];
       for (int b = 0; b < 12; ++b) {
         if (same_coordinate_only_ && a % 3 != b % 3) continue;
         const double hab = h(a, b);
         for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p) {
           const double cp = map_.coef(p) * hab;
-          for (std::size_t q = map_.begin(var[b]); q < map_.end(var[b]); ++q) val[slot_[s++]] += cp * map_.coef(q);
+          for (std::size_t q = map_.begin(var[b]); q < map_.end(var[b]); ++q)
+            val[slot_[s++]] += cp * map_.coef(q);
         }
       }
     }
@@ -246,7 +252,8 @@ void QuadraticProblem::assemble(const std::vector<double>& w) {
   for (int i = 0; i < n; ++i) b_[i] += delta * y_ref_[i];
 }
 
-void QuadraticProblem::held_system(const std::vector<char>& held, const std::vector<double>& value) {
+void QuadraticProblem::held_system(const std::vector<char>& held,
+                                   const std::vector<double>& value) {
   const int n = map_.n_active();
   a_ = assembler_.matrix();
   rhs_ = b_;
@@ -280,7 +287,8 @@ bool QuadraticProblem::solve_cg(const std::vector<char>& held, const std::vector
   cg.setMaxIterations(iterations);
   cg.setTolerance(tolerance);
   cg.compute(a_);
-  Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
+  Eigen::VectorXd guess =
+      Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
   for (int i = 0; i < n(); ++i)
     if (!held.empty() && held[i]) guess[i] = value[i];
   const Eigen::VectorXd sol = cg.solveWithGuess(rhs_, guess);

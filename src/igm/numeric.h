@@ -21,12 +21,12 @@ using SpMat = Eigen::SparseMatrix<double>;
 
 /// Per-tet constants of the energies, in the working charts.
 struct TetData {
-  std::vector<std::array<int, 12>> var;      // region variable of (corner i, coordinate k) at 3i+k
+  std::vector<std::array<int, 12>> var;  // region variable of (corner i, coordinate k) at 3i+k
   std::vector<std::array<double, 16>> stiffness;  // vol_t * [g_i . g_j] (P1 stiffness, 3D)
-  std::vector<double> volume;                // 3D volume (0 for excluded degenerate tets)
-  std::vector<std::array<double, 12>> jac;   // b_i: J_t M_t^-1 = sum_i X_i b_i^T
-  std::vector<double> target_volume;         // s^3 * parametric volume of the input tet
-  std::vector<double> target;                // per region variable: the scaled input value
+  std::vector<double> volume;                     // 3D volume (0 for excluded degenerate tets)
+  std::vector<std::array<double, 12>> jac;        // b_i: J_t M_t^-1 = sum_i X_i b_i^T
+  std::vector<double> target_volume;              // s^3 * parametric volume of the input tet
+  std::vector<double> target;                     // per region variable: the scaled input value
   int n_tets() const { return static_cast<int>(var.size()); }
 };
 TetData build_tet_data(const ParamMesh& pm, const IgmSystem& sys);
@@ -35,7 +35,8 @@ TetData build_tet_data(const ParamMesh& pm, const IgmSystem& sys);
 class ReducedMap {
  public:
   /// fixed_z / z_value: free variables held constant (rounded integers); may be empty.
-  ReducedMap(const IgmSystem& sys, const std::vector<char>& fixed_z, const std::vector<double>& z_value);
+  ReducedMap(const IgmSystem& sys, const std::vector<char>& fixed_z,
+             const std::vector<double>& z_value);
   int n_active() const { return static_cast<int>(z_of_active_.size()); }
   int z_of_active(int a) const { return z_of_active_[a]; }
   int active_of_z(int z) const { return active_of_z_[z]; }

@@ -25,13 +25,20 @@ struct RowOrigin {
 std::string describe(const RowOrigin& o) {
   const std::string c = o.component >= 0 ? std::string(" (") + kAxisName[o.component] + ")" : "";
   switch (o.kind) {
-    case RowOrigin::Pin: return "the root pin" + c;
-    case RowOrigin::Transition: return "the transition of face " + std::to_string(o.id) + c;
-    case RowOrigin::Boundary: return "the alignment of boundary face " + std::to_string(o.id);
-    case RowOrigin::FeatureFace: return "the alignment of feature face " + std::to_string(o.id);
-    case RowOrigin::SingularEdge: return "the alignment of singular edge " + std::to_string(o.id);
-    case RowOrigin::FeatureEdge: return "the alignment of feature edge " + std::to_string(o.id);
-    case RowOrigin::Path: return "path constraint " + std::to_string(o.id) + c;
+    case RowOrigin::Pin:
+      return "the root pin" + c;
+    case RowOrigin::Transition:
+      return "the transition of face " + std::to_string(o.id) + c;
+    case RowOrigin::Boundary:
+      return "the alignment of boundary face " + std::to_string(o.id);
+    case RowOrigin::FeatureFace:
+      return "the alignment of feature face " + std::to_string(o.id);
+    case RowOrigin::SingularEdge:
+      return "the alignment of singular edge " + std::to_string(o.id);
+    case RowOrigin::FeatureEdge:
+      return "the alignment of feature edge " + std::to_string(o.id);
+    case RowOrigin::Path:
+      return "path constraint " + std::to_string(o.id) + c;
   }
   return "?";
 }
@@ -91,30 +98,40 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
   const TetMesh& m = pm.mesh;
   // Input requirements.
   if (!pa.seamless()) {
-    return invalid(pm, "the map is not exactly seamless (" +
-                           std::to_string(pa.non_seamless_faces.size()) +
-                           " faces without an Oct transition, e.g. face " +
-                           std::to_string(pa.non_seamless_faces[0]) + "); run sanitize first",
+    return invalid(pm,
+                   "the map is not exactly seamless (" +
+                       std::to_string(pa.non_seamless_faces.size()) +
+                       " faces without an Oct transition, e.g. face " +
+                       std::to_string(pa.non_seamless_faces[0]) + "); run sanitize first",
                    pa.non_seamless_faces);
   }
   if (pa.inverted_tets + pa.degenerate_tets > 0) {
     std::vector<int> bad;
     for (int t = 0; t < m.n_tets(); ++t)
       if (pa.param_sign[t] <= 0) bad.push_back(t);
-    return invalid(pm, std::to_string(bad.size()) + " tets are inverted or degenerate in the input "
-                   "map, e.g. tet " + std::to_string(bad[0]), bad);
+    return invalid(pm,
+                   std::to_string(bad.size()) +
+                       " tets are inverted or degenerate in the input "
+                       "map, e.g. tet " +
+                       std::to_string(bad[0]),
+                   bad);
   }
   if (!pa.unaligned_boundary_faces.empty()) {
-    return invalid(pm, std::to_string(pa.unaligned_boundary_faces.size()) +
-                           " boundary faces are not aligned, e.g. face " +
-                           std::to_string(pa.unaligned_boundary_faces[0]),
+    return invalid(pm,
+                   std::to_string(pa.unaligned_boundary_faces.size()) +
+                       " boundary faces are not aligned, e.g. face " +
+                       std::to_string(pa.unaligned_boundary_faces[0]),
                    pa.unaligned_boundary_faces);
   }
   if (!pa.unaligned_singular_edges.empty() || !pa.undecided_edges.empty()) {
     const auto& ids =
         pa.unaligned_singular_edges.empty() ? pa.undecided_edges : pa.unaligned_singular_edges;
-    return invalid(pm, std::to_string(ids.size()) + " edges are singular but not axis-aligned or "
-                   "could not be classified, e.g. edge " + std::to_string(ids[0]), ids);
+    return invalid(pm,
+                   std::to_string(ids.size()) +
+                       " edges are singular but not axis-aligned or "
+                       "could not be classified, e.g. edge " +
+                       std::to_string(ids[0]),
+                   ids);
   }
   if (mode == Mode::Quantized) {
     if (!constraints) return make_error(ErrorCode::Usage, "igm: path constraints are required");
@@ -122,8 +139,8 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
     if (!ok) return ok.error();
   }
   if (!(scale > 0) || !std::isfinite(scale)) {
-    return make_error(ErrorCode::Usage, "igm: the scale must be positive (got " +
-                                            std::to_string(scale) + ")");
+    return make_error(ErrorCode::Usage,
+                      "igm: the scale must be positive (got " + std::to_string(scale) + ")");
   }
 
   IgmSystem sys;
@@ -158,7 +175,9 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
     }
   }
 
-  auto var_of = [&](int t, int v, int k) { return sys.region_var(cut.region(t, m.local_vertex(t, v)), k); };
+  auto var_of = [&](int t, int v, int k) {
+    return sys.region_var(cut.region(t, m.local_vertex(t, v)), k);
+  };
 
   // Integer marks (reparam.md §7.1) and alignment rows (§4.2, §4.3) are collected first so that
   // pivot classes are known before any row is eliminated.
@@ -184,8 +203,10 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
     } else if (pm.has_features && pm.feature_face[f]) {
       const int t = m.halfface_tet(2 * f);
       const auto& fv = m.face_vertices(f);
-      const int axis = constant_axis(pm.param_of(t, fv[0]), pm.param_of(t, fv[1]), pm.param_of(t, fv[2]));
-      if (axis < 0) return invalid(pm, "feature face " + std::to_string(f) + " is not aligned", {f});
+      const int axis =
+          constant_axis(pm.param_of(t, fv[0]), pm.param_of(t, fv[1]), pm.param_of(t, fv[2]));
+      if (axis < 0)
+        return invalid(pm, "feature face " + std::to_string(f) + " is not aligned", {f});
       align_face(f, t, axis, RowOrigin::FeatureFace);
     }
   }
@@ -199,8 +220,10 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
       const int t = tets[i];
       const int axis = differing_axis(pm.param_of(t, a), pm.param_of(t, b));
       if (axis < 0) {
-        return invalid(pm, std::string(singular ? "singular" : "feature") + " edge " +
-                               std::to_string(e) + " is not axis-aligned", {e});
+        return invalid(pm,
+                       std::string(singular ? "singular" : "feature") + " edge " +
+                           std::to_string(e) + " is not axis-aligned",
+                       {e});
       }
       const int k = working_axis(cut.rotation(t), axis);
       for (int j = 0; j < 3; ++j) {
@@ -208,7 +231,9 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
         sys.integer_var[var_of(t, a, j)] = 1;
         sys.integer_var[var_of(t, b, j)] = 1;
         // Implied by the transitions around a singular edge; explicit for features (§4.2).
-        if (i == 0) equal_coords(t, a, b, j, {singular ? RowOrigin::SingularEdge : RowOrigin::FeatureEdge, e});
+        if (i == 0)
+          equal_coords(t, a, b, j,
+                       {singular ? RowOrigin::SingularEdge : RowOrigin::FeatureEdge, e});
       }
     }
   }
@@ -229,16 +254,22 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
   auto add = [&](const Terms& terms, const Rational& rhs, const RowOrigin& o) {
     ++sys.rows;
     switch (sys.elim.add_row(terms, rhs)) {
-      case Eliminator::RowStatus::Independent: break;
-      case Eliminator::RowStatus::Redundant: ++sys.redundant_rows; break;
-      case Eliminator::RowStatus::Inconsistent: inconsistent.push_back(o); break;
+      case Eliminator::RowStatus::Independent:
+        break;
+      case Eliminator::RowStatus::Redundant:
+        ++sys.redundant_rows;
+        break;
+      case Eliminator::RowStatus::Inconsistent:
+        inconsistent.push_back(o);
+        break;
     }
   };
 
   // Root pin (§4.5): only for the quantized map; the baseline's gauge stays free.
   if (mode == Mode::Quantized) {
     for (int k = 0; k < 3; ++k)
-      add({{var_of(constraints->root_tet, constraints->root_vertex, k), 1}}, Rational(0), {RowOrigin::Pin, -1, k});
+      add({{var_of(constraints->root_tet, constraints->root_vertex, k), 1}}, Rational(0),
+          {RowOrigin::Pin, -1, k});
   }
 
   // Transition rows, encoding (b): X_dst(x) = R_P X_src(x) + tau_P for each vertex x of a cut face.
@@ -256,7 +287,8 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
         const int rs = cut.region(ts, m.local_vertex(ts, x));
         const int rd = cut.region(td, m.local_vertex(td, x));
         const std::uint64_t key = (static_cast<std::uint64_t>(p) * 0x9E3779B97F4A7C15ull) ^
-                                  (static_cast<std::uint64_t>(rs) << 32) ^ static_cast<std::uint64_t>(rd);
+                                  (static_cast<std::uint64_t>(rs) << 32) ^
+                                  static_cast<std::uint64_t>(rd);
         if (!seen.insert(key).second) continue;
         for (int k = 0; k < 3; ++k) {
           add({{sys.region_var(rd, k), 1},
@@ -311,7 +343,8 @@ Result<IgmSystem> build_system(const ParamMesh& pm, const ParamAnalysis& pa, Mod
         // Sanity check (§4.4): on the scaled input the residual is the local quantization error.
         sys.max_path_residual =
             std::max(sys.max_path_residual, std::fabs(static_cast<double>(offset[k]) - lhs_ref));
-        add(row, Rational(static_cast<long>(offset[k])), {RowOrigin::Path, static_cast<int>(ci), k});
+        add(row, Rational(static_cast<long>(offset[k])),
+            {RowOrigin::Path, static_cast<int>(ci), k});
       }
     }
   }

@@ -50,7 +50,9 @@ ParamMesh build(std::vector<Vec3d> p, std::vector<Tet> t, std::vector<Vec3Q> c) 
 
 }  // namespace
 
-int box_vertex(const BoxSpec& s, int i, int j, int k) { return i + (s.nx + 1) * (j + (s.ny + 1) * k); }
+int box_vertex(const BoxSpec& s, int i, int j, int k) {
+  return i + (s.nx + 1) * (j + (s.ny + 1) * k);
+}
 
 ParamMesh make_box(const BoxSpec& s) {
   std::vector<Vec3d> pos((s.nx + 1) * (s.ny + 1) * (s.nz + 1));
@@ -137,7 +139,8 @@ Prism make_prism(const PrismSpec& s) {
             for (int c = 0; c < 4; ++c) {
               const int a = p + kt[c][0], b = q + kt[c][1], h = l + kt[c][2];
               v[c] = id(i, a, b, h);
-              u[c] = Vec3Q(Rational(s.side * a / n), Rational(s.side * b / n), Rational(s.height * h / m));
+              u[c] = Vec3Q(Rational(s.side * a / n), Rational(s.side * b / n),
+                           Rational(s.height * h / m));
             }
             add_tet(tets, chart, v, u);
             out.wedge_of_tet.push_back(i);
@@ -149,7 +152,9 @@ Prism make_prism(const PrismSpec& s) {
   return out;
 }
 
-int Ring::vertex(int i, int j, int k) const { return ((i % nx) + nx) % nx + nx * (j + (ny + 1) * k); }
+int Ring::vertex(int i, int j, int k) const {
+  return ((i % nx) + nx) % nx + nx * (j + (ny + 1) * k);
+}
 
 Ring make_ring(int nx, int ny, int nz, const Rational& a, const Rational& b, const Rational& c) {
   Ring ring;
@@ -184,7 +189,8 @@ Ring make_ring(int nx, int ny, int nz, const Rational& a, const Rational& b, con
   return ring;
 }
 
-std::vector<int> tet_path(const TetMesh& m, int t_from, int t_to, const std::function<bool(int)>& blocked) {
+std::vector<int> tet_path(const TetMesh& m, int t_from, int t_to,
+                          const std::function<bool(int)>& blocked) {
   std::vector<int> parent_h(m.n_tets(), -1);
   std::vector<char> seen(m.n_tets(), 0);
   std::queue<int> q;
@@ -216,8 +222,9 @@ int tet_with_vertex(const TetMesh& m, int v, const std::function<bool(int)>& pre
   return -1;
 }
 
-PathConstraint make_constraint(const TetMesh& m, int v_from, int t_from, int v_to, int t_to, Vec3i offset,
-                               std::array<bool, 3> constrained, const std::function<bool(int)>& blocked) {
+PathConstraint make_constraint(const TetMesh& m, int v_from, int t_from, int v_to, int t_to,
+                               Vec3i offset, std::array<bool, 3> constrained,
+                               const std::function<bool(int)>& blocked) {
   PathConstraint c;
   c.vertex_from = v_from;
   c.tet_from = t_from;
@@ -229,8 +236,8 @@ PathConstraint make_constraint(const TetMesh& m, int v_from, int t_from, int v_t
   return c;
 }
 
-PathConstraintSet constraints_from_igm(const ParamMesh& igm, const ParamAnalysis& pa, int root_vertex,
-                                       int root_tet) {
+PathConstraintSet constraints_from_igm(const ParamMesh& igm, const ParamAnalysis& pa,
+                                       int root_vertex, int root_tet) {
   const TetMesh& m = igm.mesh;
   std::vector<int> parent(m.n_tets(), -1);
   std::vector<Transition> tau(m.n_tets());
@@ -270,7 +277,9 @@ PathConstraintSet constraints_from_igm(const ParamMesh& igm, const ParamAnalysis
     int axis = pa.boundary_face_axis[f];
     if (axis < 0) {
       for (int k = 0; k < 3; ++k)
-        if (igm.param_of(t, fv[0])[k] == igm.param_of(t, fv[1])[k] && igm.param_of(t, fv[1])[k] == igm.param_of(t, fv[2])[k]) axis = k;
+        if (igm.param_of(t, fv[0])[k] == igm.param_of(t, fv[1])[k] &&
+            igm.param_of(t, fv[1])[k] == igm.param_of(t, fv[2])[k])
+          axis = k;
     }
     for (int v : fv) want(v, t, axis);
   }

@@ -11,7 +11,8 @@
 namespace hexquant::test {
 
 /// Box [0,a]x[0,b]x[0,c] of nx*ny*nz cubes, 6 Kuhn tets each, with the map u = scale * x (exact
-/// rationals: a, b, c, scale are given as rationals). Vertex (i,j,k) has index i + (nx+1)(j + (ny+1)k).
+/// rationals: a, b, c, scale are given as rationals). Vertex (i,j,k) has index i + (nx+1)(j +
+/// (ny+1)k).
 struct BoxSpec {
   int nx = 3, ny = 2, nz = 2;
   Rational a{3, 2}, b{1}, c{6, 5};
@@ -22,7 +23,8 @@ int box_vertex(const BoxSpec& spec, int i, int j, int k);
 
 /// Re-expresses every tet's chart by a pseudo-random Oct rotation and rational translation.
 /// Returns the rotations (per tet) so constraints can be transformed.
-ParamMesh scramble_charts(const ParamMesh& pm, unsigned seed, std::vector<Rotation>* rotations = nullptr,
+ParamMesh scramble_charts(const ParamMesh& pm, unsigned seed,
+                          std::vector<Rotation>* rotations = nullptr,
                           bool integer_translations = false);
 
 /// k wedges around the z axis; wedge i is an n x n x m grid whose chart is the quadrant
@@ -67,7 +69,7 @@ PathConstraint make_constraint(const TetMesh& m, int v_from, int t_from, int v_t
 /// (boundary and feature planes, singular and feature lines, feature points, every transition
 /// translation) relative to the root, along a BFS tree of tets: a stand-in for a quantizer on real
 /// data. Offsets are read from `igm`, so a map built from them must reproduce its integers.
-PathConstraintSet constraints_from_igm(const ParamMesh& igm, const ParamAnalysis& pa, int root_vertex,
-                                       int root_tet);
+PathConstraintSet constraints_from_igm(const ParamMesh& igm, const ParamAnalysis& pa,
+                                       int root_vertex, int root_tet);
 
 }  // namespace hexquant::test

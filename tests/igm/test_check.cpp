@@ -25,7 +25,9 @@ ParamMesh with_chart(const ParamMesh& pm, std::vector<Vec3Q> chart) {
   return std::move(r).value();
 }
 
-IgmCheck check(const ParamMesh& pm) { return check_integer_grid_map(pm, analyze(pm)); }
+IgmCheck check(const ParamMesh& pm) {
+  return check_integer_grid_map(pm, analyze(pm));
+}
 
 int count_if_tets(const ParamMesh& pm, const std::function<bool(int)>& pred) {
   int n = 0;
@@ -75,7 +77,8 @@ TEST(IgmCheck, RejectsAnUnalignedBoundaryFace) {
   const ParamMesh pm = test::make_box(s);
   const int v = test::box_vertex(s, 0, 1, 1);  // inside the face u = 0
   std::vector<Vec3Q> chart = pm.chart;
-  for (int t : pm.mesh.vertex_tets(v)) chart[4 * t + pm.mesh.local_vertex(t, v)][0] = Rational(1, 3);
+  for (int t : pm.mesh.vertex_tets(v))
+    chart[4 * t + pm.mesh.local_vertex(t, v)][0] = Rational(1, 3);
   int expected = 0;
   for (int f = 0; f < pm.mesh.n_faces(); ++f) {
     const auto& fv = pm.mesh.face_vertices(f);
@@ -93,10 +96,12 @@ TEST(IgmCheck, RejectsInvertedTets) {
   const int v = test::box_vertex(s, 1, 1, 1);
   std::vector<Vec3Q> chart = pm.chart;
   for (int t : pm.mesh.vertex_tets(v))
-    chart[4 * t + pm.mesh.local_vertex(t, v)] = Vec3Q(Rational(5, 2), Rational(5, 2), Rational(5, 2));
+    chart[4 * t + pm.mesh.local_vertex(t, v)] =
+        Vec3Q(Rational(5, 2), Rational(5, 2), Rational(5, 2));
   const ParamMesh bad = with_chart(pm, chart);
   const int expected = count_if_tets(bad, [&](int t) {
-    return orient3d(bad.param(t, 0), bad.param(t, 1), bad.param(t, 2), bad.param(t, 3)) != Sign::Positive;
+    return orient3d(bad.param(t, 0), bad.param(t, 1), bad.param(t, 2), bad.param(t, 3)) !=
+           Sign::Positive;
   });
   ASSERT_GT(expected, 0);
   const IgmCheck c = check(bad);
@@ -112,7 +117,8 @@ TEST(IgmCheck, RejectsFeatureVerticesOffTheGrid) {
   // Mark the interior vertex (1,1,1) as a feature and move it (in all charts) off the grid.
   const int v = test::box_vertex(s, 1, 1, 1);
   std::vector<Vec3Q> chart = pm.chart;
-  for (int t : pm.mesh.vertex_tets(v)) chart[4 * t + pm.mesh.local_vertex(t, v)][1] = Rational(5, 4);
+  for (int t : pm.mesh.vertex_tets(v))
+    chart[4 * t + pm.mesh.local_vertex(t, v)][1] = Rational(5, 4);
   ParamMesh moved = with_chart(pm, chart);
   EXPECT_TRUE(check(moved).valid);  // Def. 3 does not constrain interior vertices
   moved.has_features = true;
@@ -143,7 +149,8 @@ TEST(IgmCheck, AcceptsTheIntegerGridMapsOfAnotherTool) {
 
 TEST(IgmCheck, RejectsSeamlessButNonIntegerMaps) {
   HEXQUANT_REQUIRE_DATA();
-  auto pm = load_param_mesh(test::data_path("mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex"));
+  auto pm = load_param_mesh(
+      test::data_path("mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex"));
   ASSERT_TRUE(pm.ok());
   const IgmCheck c = check_integer_grid_map(*pm, analyze(*pm));
   EXPECT_FALSE(c.valid);

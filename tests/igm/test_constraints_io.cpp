@@ -19,8 +19,8 @@ PathConstraintSet sample_set() {
   s.root_tet = test::tet_with_vertex(pm.mesh, 0);
   const int corner = test::box_vertex(spec, spec.nx, spec.ny, 0);
   s.constraints.push_back(test::make_constraint(pm.mesh, 0, s.root_tet, corner,
-                                                test::tet_with_vertex(pm.mesh, corner), Vec3i(3, -2, 0),
-                                                {true, true, false}));
+                                                test::tet_with_vertex(pm.mesh, corner),
+                                                Vec3i(3, -2, 0), {true, true, false}));
   PathConstraint same;
   same.vertex_from = same.vertex_to = 0;
   same.tet_from = same.tet_to = s.root_tet;
@@ -58,7 +58,8 @@ TEST(PathConstraintFile, RoundTrip) {
 }
 
 TEST(PathConstraintFile, MalformedInputNamesTheLine) {
-  const std::string head = "hexquant-path-constraints 1\nhexes 4\nscale 1.5\nroot 0 0\nconstraints 1\n";
+  const std::string head =
+      "hexquant-path-constraints 1\nhexes 4\nscale 1.5\nroot 0 0\nconstraints 1\n";
   struct Case {
     std::string text;
     int line;

@@ -15,7 +15,8 @@ void expect_consistent(const ParamMesh& pm, const ParamAnalysis& pa, const CutMe
   for (int f = 0; f < m.n_faces(); ++f) {
     if (m.is_boundary_face(f)) continue;
     const int t0 = m.halfface_tet(2 * f), t1 = m.halfface_tet(2 * f + 1);
-    const Transition w = cut.chart_map[t0].inverse().then(pa.transition(2 * f)).then(cut.chart_map[t1]);
+    const Transition w =
+        cut.chart_map[t0].inverse().then(pa.transition(2 * f)).then(cut.chart_map[t1]);
     if (cut.face_piece[f] < 0) {
       EXPECT_TRUE(w.is_identity()) << "face " << f;
     } else {

@@ -53,7 +53,9 @@ TEST(Elimination, RandomSystemsHoldExactly) {
   for (int trial = 0; trial < 20; ++trial) {
     const int n = 30;
     std::vector<Rational> x0(n);
-    for (auto& v : x0) v = Rational(static_cast<long>(rng() % 21) - 10, static_cast<long>(rng() % 4) + 1), v.canonicalize();
+    for (auto& v : x0)
+      v = Rational(static_cast<long>(rng() % 21) - 10, static_cast<long>(rng() % 4) + 1),
+      v.canonicalize();
     Eliminator e(n);
     std::vector<std::pair<Row, Rational>> rows;
     for (int r = 0; r < 40; ++r) {

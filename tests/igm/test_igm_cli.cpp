@@ -34,7 +34,9 @@ TEST(IgmCli, CheckAcceptsAnIntegerGridMap) {
 
 TEST(IgmCli, CheckRejectsASeamlessMap) {
   HEXQUANT_REQUIRE_DATA();
-  const auto r = run_cli({"igm", test::data_path("mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex"), "--check"});
+  const auto r = run_cli(
+      {"igm", test::data_path("mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex"),
+       "--check"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find("fractional translation"), std::string::npos) << r.out;
 }
@@ -43,7 +45,8 @@ TEST(IgmCli, RoundingWritesAValidMap) {
   const std::string dir = test::temp_dir();
   const std::string box = write_box(dir), out = dir + "/igm.hexex";
   // s = cbrt(12 / 1.8): extents 2.82, 1.88, 2.26 round to 3, 2, 2.
-  const auto r = run_cli({"igm", box, "--hexes", "12", "--quantizer", "rounding", "-o", out, "--json"});
+  const auto r =
+      run_cli({"igm", box, "--hexes", "12", "--quantizer", "rounding", "-o", out, "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = r.json();
   for (const char* k : {"hexes", "inverted_tets_before", "inverted_tets", "valid_igm", "seconds"})
@@ -72,14 +75,17 @@ TEST(IgmCli, QuantizedFromAConstraintFile) {
   pcs.hexes = 5 * 2 * 2;
   pcs.root_vertex = 0;
   pcs.root_tet = test::tet_with_vertex(pm.mesh, 0);
-  const int corners[3] = {test::box_vertex(spec, spec.nx, 0, 0), test::box_vertex(spec, 0, spec.ny, 0),
+  const int corners[3] = {test::box_vertex(spec, spec.nx, 0, 0),
+                          test::box_vertex(spec, 0, spec.ny, 0),
                           test::box_vertex(spec, 0, 0, spec.nz)};
   const Vec3i offsets[3] = {{5, 0, 0}, {0, 2, 0}, {0, 0, 2}};
   for (int a = 0; a < 3; ++a)
     pcs.constraints.push_back(test::make_constraint(pm.mesh, 0, pcs.root_tet, corners[a],
-                                                    test::tet_with_vertex(pm.mesh, corners[a]), offsets[a]));
+                                                    test::tet_with_vertex(pm.mesh, corners[a]),
+                                                    offsets[a]));
   ASSERT_TRUE(write_path_constraints(cfile, pcs).ok());
-  const auto r = run_cli({"igm", box, "--quantizer", "qgp", "--constraints", cfile, "-o", out, "--json"});
+  const auto r =
+      run_cli({"igm", box, "--quantizer", "qgp", "--constraints", cfile, "-o", out, "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.json()["hexes"].get<int>(), 20);
   EXPECT_TRUE(r.json()["valid_igm"].get<bool>());
@@ -93,7 +99,8 @@ TEST(IgmCli, UsageAndInputErrors) {
   EXPECT_EQ(run_cli({"igm", box}).exit_code, 64);  // rounding needs a resolution
   EXPECT_EQ(run_cli({"igm", box, "--hexes", "10", "--scale", "2"}).exit_code, 64);
   const std::string bad = dir + "/bad.constraints";
-  ASSERT_TRUE(write_file_atomic(bad, "hexquant-path-constraints 1\nhexes 1\nscale 1\nroot 0\n").ok());
+  ASSERT_TRUE(
+      write_file_atomic(bad, "hexquant-path-constraints 1\nhexes 1\nscale 1\nroot 0\n").ok());
   const auto r = run_cli({"igm", box, "--quantizer", "qgp", "--constraints", bad});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.constraints:4:"), std::string::npos) << r.err;
@@ -115,8 +122,8 @@ TEST(IgmCli, RejectsAMapThatIsNotExactlySeamless) {
 // The decimal frame-field map hand.hexex reads as an exactly seamless map: the baseline runs on it.
 TEST(IgmCli, RoundingOnTheDecimalHandMap) {
   HEXQUANT_REQUIRE_DATA();
-  const auto r = run_cli({"igm", test::data_path("mc3d-tests/hand.hexex"), "--hexes", "1000", "--stiffening", "3",
-                          "--json", "-q"});
+  const auto r = run_cli({"igm", test::data_path("mc3d-tests/hand.hexex"), "--hexes", "1000",
+                          "--stiffening", "3", "--json", "-q"});
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
   const auto j = r.json();
   EXPECT_EQ(j["valid_igm"].get<bool>(), r.exit_code == 0);

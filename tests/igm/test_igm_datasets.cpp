@@ -16,7 +16,8 @@ const char* kSmallSamples[] = {
     "mc3d-samples/hex-me/s01c_cube_MC.hexex",
     "mc3d-samples/hex-me/s02c_prism_MC.hexex",
     "mc3d-samples/metamesh-guided-hexalab/"
-    "2019_-_Dual_Sheet_Meshing_-_An_Interactive_Approach_to_Robust_Hexahedralization_double-torus_MC.hexex",
+    "2019_-_Dual_Sheet_Meshing_-_An_Interactive_Approach_to_Robust_Hexahedralization_double-torus_"
+    "MC.hexex",
     "mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex",
 };
 
@@ -85,7 +86,8 @@ TEST(IgmDatasets, QuantizedMapReproducesGivenIntegers) {
     const ParamAnalysis pa_r = analyze(rounded->map);
     ASSERT_FALSE(pa_r.singular_nodes.empty());
     const int root = pa_r.singular_nodes[0];
-    PathConstraintSet pcs = test::constraints_from_igm(rounded->map, pa_r, root, pm->mesh.vertex_tets(root)[0]);
+    PathConstraintSet pcs =
+        test::constraints_from_igm(rounded->map, pa_r, root, pm->mesh.vertex_tets(root)[0]);
     pcs.scale = ro.scale;
     pcs.hexes = rounded->report.hexes;
     IgmOptions io;
@@ -95,7 +97,8 @@ TEST(IgmDatasets, QuantizedMapReproducesGivenIntegers) {
     EXPECT_TRUE(r->report.valid_igm) << rel << ": " << r->report.check.reason;
     EXPECT_EQ(r->report.volume, rounded->report.volume) << rel;
     const ParamAnalysis pa_q = analyze(r->map);
-    for (const Vec3Q& res : path_constraint_residuals(r->map, pa_q, pcs)) EXPECT_EQ(res, Vec3Q()) << rel;
+    for (const Vec3Q& res : path_constraint_residuals(r->map, pa_q, pcs))
+      EXPECT_EQ(res, Vec3Q()) << rel;
     EXPECT_LT(r->report.max_constraint_residual, 1.0) << rel;  // offsets are roundings of s u
   }
 }

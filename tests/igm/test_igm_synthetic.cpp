@@ -40,7 +40,8 @@ void expect_quantized_igm(const ParamMesh& in, const IgmResult& r, const PathCon
   EXPECT_EQ(out.param_of(pcs.root_tet, pcs.root_vertex), Vec3Q());
   // The rotations of the input are kept on every face.
   const ParamAnalysis pa_in = analyze(in);
-  for (int f = 0; f < in.mesh.n_faces(); ++f) EXPECT_EQ(pa.face_rotation[f], pa_in.face_rotation[f]) << f;
+  for (int f = 0; f < in.mesh.n_faces(); ++f)
+    EXPECT_EQ(pa.face_rotation[f], pa_in.face_rotation[f]) << f;
   EXPECT_EQ(pa.singular_edges.size(), pa_in.singular_edges.size());
 }
 
@@ -61,7 +62,8 @@ BoxCase box_case(Vec3i extents) {
   c.pcs.root_tet = tet_with_vertex(m, root);
   c.pcs.scale = 2;
   c.pcs.hexes = extents[0] * extents[1] * extents[2];
-  const int corners[3] = {test::box_vertex(c.spec, c.spec.nx, 0, 0), test::box_vertex(c.spec, 0, c.spec.ny, 0),
+  const int corners[3] = {test::box_vertex(c.spec, c.spec.nx, 0, 0),
+                          test::box_vertex(c.spec, 0, c.spec.ny, 0),
                           test::box_vertex(c.spec, 0, 0, c.spec.nz)};
   for (int a = 0; a < 3; ++a) {
     Vec3i off(0, 0, 0);
@@ -79,7 +81,7 @@ TEST(IgmQuantized, BoxMapsOntoTheConstrainedGrid) {
   ASSERT_TRUE(r.ok()) << r.error().message;
   expect_quantized_igm(c.pm, *r, c.pcs, Rational(12));
   EXPECT_EQ(r->report.hexes, 12);
-  EXPECT_EQ(r->report.integer_unknowns, 6);  // the six planes of the box
+  EXPECT_EQ(r->report.integer_unknowns, 6);           // the six planes of the box
   EXPECT_LT(r->report.max_constraint_residual, 1.0);  // 2.4 -> 2: the quantization error
   // Every box vertex on a face of the box lies exactly on the constrained plane.
   const BoxSpec& s = c.spec;
@@ -88,7 +90,8 @@ TEST(IgmQuantized, BoxMapsOntoTheConstrainedGrid) {
   for (int t = 0; t < m.n_tets(); ++t) {
     for (int i = 0; i < 4; ++i) {
       const int v = m.tet(t)[i];
-      const int idx[3] = {v % (s.nx + 1), (v / (s.nx + 1)) % (s.ny + 1), v / ((s.nx + 1) * (s.ny + 1))};
+      const int idx[3] = {v % (s.nx + 1), (v / (s.nx + 1)) % (s.ny + 1),
+                          v / ((s.nx + 1) * (s.ny + 1))};
       const int n[3] = {s.nx, s.ny, s.nz};
       for (int a = 0; a < 3; ++a) {
         if (idx[a] == 0) {
@@ -154,7 +157,9 @@ PrismCase prism_case(int k, const std::vector<int>& lengths, int height) {
   spec.k = k;
   PrismCase c{test::make_prism(spec), {}, {}};
   const TetMesh& m = c.prism.pm.mesh;
-  const auto in_wedge = [&](int w) { return [&, w](int t) { return c.prism.wedge_of_tet[t] == w; }; };
+  const auto in_wedge = [&](int w) {
+    return [&, w](int t) { return c.prism.wedge_of_tet[t] == w; };
+  };
   c.pcs.root_vertex = c.prism.axis_bottom;
   c.pcs.root_tet = tet_with_vertex(m, c.prism.axis_bottom, in_wedge(0));
   c.pcs.scale = 2;
@@ -165,9 +170,9 @@ PrismCase prism_case(int k, const std::vector<int>& lengths, int height) {
                                                 Vec3i(lengths[i], lengths[(i + 1) % k], 0)));
     c.volume += Rational(lengths[i] * lengths[(i + 1) % k] * height);
   }
-  c.pcs.constraints.push_back(make_constraint(m, c.pcs.root_vertex, c.pcs.root_tet, c.prism.axis_top,
-                                              tet_with_vertex(m, c.prism.axis_top), Vec3i(0, 0, height),
-                                              {false, false, true}));
+  c.pcs.constraints.push_back(make_constraint(
+      m, c.pcs.root_vertex, c.pcs.root_tet, c.prism.axis_top, tet_with_vertex(m, c.prism.axis_top),
+      Vec3i(0, 0, height), {false, false, true}));
   return c;
 }
 
@@ -245,10 +250,12 @@ RingCase ring_case(int length, std::array<bool, 3> cycle_components) {
   c.pcs.root_tet = tet_with_vertex(m, root, in_cell(0));
   c.pcs.scale = 2;
   const int outer = g.vertex(0, g.ny, 0), top = g.vertex(0, 0, g.nz);
-  c.pcs.constraints.push_back(make_constraint(m, root, c.pcs.root_tet, outer, tet_with_vertex(m, outer, in_cell(0)),
-                                              Vec3i(0, 2, 0), {false, true, true}));
-  c.pcs.constraints.push_back(make_constraint(m, root, c.pcs.root_tet, top, tet_with_vertex(m, top, in_cell(0)),
-                                              Vec3i(0, 0, 2), {false, true, true}));
+  c.pcs.constraints.push_back(make_constraint(m, root, c.pcs.root_tet, outer,
+                                              tet_with_vertex(m, outer, in_cell(0)), Vec3i(0, 2, 0),
+                                              {false, true, true}));
+  c.pcs.constraints.push_back(make_constraint(m, root, c.pcs.root_tet, top,
+                                              tet_with_vertex(m, top, in_cell(0)), Vec3i(0, 0, 2),
+                                              {false, true, true}));
   // The cycle: the long way around to the copy of the root across the seam.
   c.pcs.constraints.push_back(make_constraint(m, root, c.pcs.root_tet, root,
                                               tet_with_vertex(m, root, in_cell(g.nx - 1)),

@@ -29,12 +29,13 @@ BoxSetup box_setup() {
   s.pcs.root_vertex = 0;
   s.pcs.root_tet = test::tet_with_vertex(m, 0);
   s.pcs.scale = 2;
-  const int corners[3] = {test::box_vertex(spec, spec.nx, 0, 0), test::box_vertex(spec, 0, spec.ny, 0),
+  const int corners[3] = {test::box_vertex(spec, spec.nx, 0, 0),
+                          test::box_vertex(spec, 0, spec.ny, 0),
                           test::box_vertex(spec, 0, 0, spec.nz)};
   const Vec3i off[3] = {{3, 0, 0}, {0, 2, 0}, {0, 0, 2}};
   for (int a = 0; a < 3; ++a)
-    s.pcs.constraints.push_back(
-        test::make_constraint(m, 0, s.pcs.root_tet, corners[a], test::tet_with_vertex(m, corners[a]), off[a]));
+    s.pcs.constraints.push_back(test::make_constraint(
+        m, 0, s.pcs.root_tet, corners[a], test::tet_with_vertex(m, corners[a]), off[a]));
   auto sys = build_system(s.pm, analyze(s.pm), Mode::Quantized, &s.pcs, 2.0, Logger());
   EXPECT_TRUE(sys.ok()) << sys.error().message;
   s.sys = std::move(sys).value();
@@ -46,7 +47,8 @@ TEST(Injectivity, BarrierUntanglesATangledStart) {
   const TetData data = build_tet_data(s.pm, *s.sys);
   const ReducedMap map(*s.sys, {}, {});
   std::vector<double> y(map.n_active());
-  for (int a = 0; a < map.n_active(); ++a) y[a] = s.sys->reference[s.sys->var_of_z[map.z_of_active(a)]];
+  for (int a = 0; a < map.n_active(); ++a)
+    y[a] = s.sys->reference[s.sys->var_of_z[map.z_of_active(a)]];
   QuadraticProblem qp(data, map, y);
   qp.assemble({});
   ASSERT_TRUE(qp.solve({}, {}, y));
@@ -63,7 +65,8 @@ TEST(Injectivity, BarrierUntanglesATangledStart) {
   InjectivityOptions opt;
   const BarrierOutcome b = untangle(data, map, y, opt, Logger());
   map.eval(y, x);
-  EXPECT_EQ(count_inverted(relative_dets(data, x), opt.min_relative_det), 0) << tangled << " tangled at start";
+  EXPECT_EQ(count_inverted(relative_dets(data, x), opt.min_relative_det), 0)
+      << tangled << " tangled at start";
   EXPECT_GT(b.min_det, opt.min_relative_det);
   EXPECT_GT(b.iterations, 0);
   EXPECT_EQ(b.forced_tets, 0);
