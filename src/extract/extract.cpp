@@ -138,12 +138,13 @@ Result<ExtractResult> extract_hex_mesh(const ParamMesh& igm, const ParamAnalysis
   if (static_cast<int>(pa.param_sign.size()) != m.n_tets() ||
       static_cast<int>(pa.face_rotation.size()) != m.n_faces())
     return make_error(ErrorCode::StageFailed, "extract: the analysis does not belong to this map");
-  stats.igm = check_integer_grid_map(igm, pa);
-  if (!stats.igm.ok() && !options.force) {
+  IgmCheckOptions check_options;
+  check_options.check_features = false;  // Def. 3 does not require features on the grid
+  stats.igm = check_integer_grid_map(igm, pa, check_options);
+  if (!stats.igm.grid_ok() && !options.force) {
     return make_error(ErrorCode::InvalidInput,
                       (igm.source.empty() ? std::string("input") : igm.source) +
-                          ": not an integer-grid map: " + stats.igm.first_problem,
-                      stats.igm.offending);
+                          ": not an integer-grid map: " + stats.igm.grid_reason);
   }
 
   Context cx(igm, pa, options);

@@ -30,7 +30,7 @@ TEST_P(QDataset, ExtractsAValidHexMesh) {
   EXPECT_EQ(pa.inverted_3d_tets, dc.inverted_3d_tets);
   EXPECT_EQ(parametric_volume(*pm), Rational(dc.expected_hexes));
   const IgmCheck igm = check_integer_grid_map(*pm, pa);
-  EXPECT_TRUE(igm.ok()) << igm.first_problem;
+  EXPECT_TRUE(igm.grid_ok()) << igm.grid_reason;
   auto r = extract_hex_mesh(*pm, pa);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->stats.skipped_cells(), 0);
@@ -121,7 +121,7 @@ TEST(CliExtract, NotAnIntegerGridMapExits3UnlessForced) {
   const auto r = test::run_cli({"extract", in, "-o", out});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("not an integer-grid map"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("not integral"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fractional translation"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   // --force extracts what it can; the result fails its checks (exit 1) but is written.
   const auto f = test::run_cli({"extract", in, "-o", out, "--force", "--json"});
