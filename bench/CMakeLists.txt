@@ -27,3 +27,7 @@ target_compile_definitions(bench_trace PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOUR
 add_executable(bench_quantize bench_quantize.cpp)
 target_link_libraries(bench_quantize PRIVATE hexquant::quantize hexquant_flags)
 target_compile_definitions(bench_quantize PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# igm stage: rounding baseline over the dataset (bench/bench_igm.cpp).
+add_executable(bench_igm bench_igm.cpp)
+target_link_libraries(bench_igm PRIVATE hexquant::igm hexquant_flags)
+target_compile_definitions(bench_igm PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -15,12 +15,17 @@ hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp
   mc/vtk.cpp DEPS hexquant::param)
 hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamless/edges.cpp
   seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp DEPS hexquant::param)
-hexquant_add_stage(extract SOURCES extract/extract.cpp extract/igm_check.cpp extract/quality.cpp
+hexquant_add_stage(igm
+  SOURCES igm/igm.cpp igm/cut_mesh.cpp igm/elimination.cpp igm/system.cpp igm/numeric.cpp
+    igm/barrier.cpp igm/check.cpp igm/constraints.cpp
+  DEPS hexquant::param Eigen3::Eigen hexquant_cholmod)
+hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
-  DEPS hexquant::param)
+  DEPS hexquant::igm)
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
+
 
 # The command-line interface: one cmd_<name>.cpp per command.
 set(HEXQUANT_CLI_SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp)
@@ -30,7 +35,8 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_extract.cpp cli/extract_report.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_sanitize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_quantize.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_igm.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
-  hexquant::extract hexquant::quantize
+  hexquant::extract hexquant::quantize hexquant::igm
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -21,6 +21,7 @@ int run(int argc, char** argv) {
   register_sanitize(app, commands);
   register_trace(app, commands);
   register_quantize(app, commands);
+  register_igm(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -57,12 +57,12 @@ Json hex_report_json(const std::string& input, const std::string& output, const 
   in["proper_tets"] = st.proper_tets;
   in["inverted_tets"] = st.inverted_tets;
   in["degenerate_tets"] = st.degenerate_tets;
-  in["integer_grid_map"] = st.igm.ok();
-  in["igm_problem"] = st.igm.first_problem;
-  in["non_integer_translations"] = st.igm.non_integer_translations;
+  in["integer_grid_map"] = st.igm.grid_ok();
+  in["igm_problem"] = st.igm.grid_reason;
+  in["non_integer_translations"] = st.igm.non_integer_transitions;
   in["non_seamless_faces"] = st.igm.non_seamless_faces;
-  in["off_grid_singular_edges"] = st.igm.off_grid_singular_edges + st.igm.unaligned_singular_edges;
-  in["off_grid_boundary_faces"] = st.igm.off_grid_boundary_faces + st.igm.unaligned_boundary_faces;
+  in["off_grid_singular_edges"] = st.igm.non_integer_singular_edges + st.igm.unaligned_singular_edges;
+  in["off_grid_boundary_faces"] = st.igm.non_integer_boundary_faces + st.igm.unaligned_boundary_faces;
   j["input"] = in;
   Json sk = Json::object();
   sk["cells"] = st.cells;

@@ -21,6 +21,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rational.h"
+#include "igm/igm.h"
 #include "param/param.h"
 
 namespace hexquant {
@@ -37,30 +38,6 @@ struct HexMesh {
 
 // ---------------------------------------------------------------------------------------------
 // Integer-grid-map validation
-
-/// Why a map is not an integer-grid map (element ids, first 100 of each kind, and total counts).
-struct IgmCheck {
-  int non_seamless_faces = 0;         // no rotation + translation maps the face's corners
-  int non_integer_translations = 0;   // seamless, but the translation is not in Z^3
-  int unaligned_singular_edges = 0;   // singular edge not parallel to a parameter axis
-  int off_grid_singular_edges = 0;    // axis-parallel singular edge not on an integer grid line
-  int unaligned_boundary_faces = 0;   // boundary face not in a constant-coordinate plane
-  int off_grid_boundary_faces = 0;    // boundary face in a non-integer plane
-  int inverted_tets = 0, degenerate_tets = 0;  // parametric; not fatal (extraction skips them)
-  std::vector<int> offending;         // ids of the first defect kind found
-  std::string first_problem;          // one line naming the first offending element and why
-
-  /// True if the map is an integer-grid map (inverted/degenerate tets are allowed; they are
-  /// handled by the extraction).
-  bool ok() const {
-    return non_seamless_faces + non_integer_translations + unaligned_singular_edges +
-               off_grid_singular_edges + unaligned_boundary_faces + off_grid_boundary_faces ==
-           0;
-  }
-};
-
-/// Exact verification of the integer-grid-map conditions (independent of the extraction).
-IgmCheck check_integer_grid_map(const ParamMesh& pm, const ParamAnalysis& pa);
 
 // ---------------------------------------------------------------------------------------------
 // Extraction
@@ -98,7 +75,7 @@ struct ExtractStats {
     return skipped_cells_near_inverted + skipped_cells_open + skipped_cells_inconsistent +
            skipped_cells_repeated_vertex;
   }
-  IgmCheck igm;                       // the validation result (also when forced)
+  IgmCheck igm;  // igm/igm.h's Def. 3 check (features not required); also when forced
   double seconds = 0;
 };
 
