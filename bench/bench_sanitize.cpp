@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Benchmark of sanitization: the exact check on exact inputs (the no-op path) and sanitizing
 // perturbed floating-point versions of real and synthetic maps. Prints tables with medians.
+// --walls: the automatic sanitization of `hexquant mc --walls-from-input` (walls aligned too) on
+// every perturbed mc3d-samples file and noise level, then the motorcycle complex built from the
+// file's walls and validated: success counts per noise level.
 //
-//   bench_sanitize [--reps N] [--quick] [--data DIR]
+//   bench_sanitize [--reps N] [--quick] [--data DIR] [--walls]
 #include <time.h>
 
 #include <algorithm>
@@ -12,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "mc/mc.h"
 #include "seamless/seamless.h"
 #include "seamless/synthetic.h"
 
@@ -48,6 +52,7 @@ std::string short_name(const std::string& path) {
 struct Options {
   int reps = 3;
   bool quick = false;
+  bool walls = false;
   std::string data = HEXQUANT_DATA_DIR;
 };
 
@@ -170,6 +175,53 @@ void bench_scaling(const Options& o) {
   }
 }
 
+// Noisy copy of each file with walls -> ensure_truly_seamless(align_walls) -> MC -> validate.
+void bench_walls(const Options& o, const std::vector<std::string>& files) {
+  const std::vector<double> noises = {1e-9, 1e-8, 1e-7, 1e-6};
+  std::printf("\n== auto-sanitize (walls aligned) + MC from the file's walls on perturbed dataset "
+              "files (CPU seconds; noise relative to the parametric bbox) ==\n");
+  std::printf("%-36s %6s %7s %8s %9s %9s %6s  %s\n", "file", "tets", "noise", "sec", "us/tet",
+              "max disp", "mc ok", "failure");
+  std::vector<int> ok(noises.size(), 0), tried(noises.size(), 0);
+  std::vector<std::vector<double>> seconds(noises.size());
+  for (const auto& f : files) {
+    auto pm = load_param_mesh(f);
+    if (!pm || !pm->has_walls) continue;
+    for (std::size_t i = 0; i < noises.size(); ++i) {
+      ParamMesh noisy = test::perturb(*pm, noises[i], 99);
+      SanitizeOptions so;
+      so.align_walls = true;
+      ParamAnalysis pa;
+      CpuTimer sw;
+      auto s = ensure_truly_seamless(noisy, so, &pa);
+      const double sec = sw.seconds();
+      ++tried[i];
+      std::string failure;
+      bool mc_ok = false;
+      if (!s) {
+        failure = s.error().message;
+      } else {
+        seconds[i].push_back(sec);
+        auto mc = build_motorcycle_complex(noisy, pa);
+        if (!mc) {
+          failure = "mc: " + mc.error().message;
+        } else {
+          const McValidation v = validate(*mc, noisy, pa);
+          mc_ok = v.ok();
+          if (!mc_ok) failure = "validate: " + v.failures.front();
+        }
+      }
+      ok[i] += mc_ok;
+      std::printf("%-36s %6d %7.0e %8.3f %9.2f %9.2e %6s  %.90s\n", short_name(f).c_str(),
+                  pm->mesh.n_tets(), noises[i], sec, 1e6 * sec / pm->mesh.n_tets(),
+                  s ? s->max_displacement_relative : 0.0, mc_ok ? "yes" : "NO", failure.c_str());
+    }
+  }
+  std::printf("\n%-8s %10s %14s\n", "noise", "success", "median sec");
+  for (std::size_t i = 0; i < noises.size(); ++i)
+    std::printf("%-8.0e %5d / %-4d %14.3f\n", noises[i], ok[i], tried[i], median(seconds[i]));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -180,10 +232,12 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--quick")) {
       o.quick = true;
       o.reps = 1;
+    } else if (!std::strcmp(argv[i], "--walls")) {
+      o.walls = true;
     } else if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
       o.data = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: bench_sanitize [--reps N] [--quick] [--data DIR]\n");
+      std::fprintf(stderr, "usage: bench_sanitize [--reps N] [--quick] [--data DIR] [--walls]\n");
       return 64;
     }
   }
@@ -197,6 +251,10 @@ int main(int argc, char** argv) {
   }
   for (const char* f : {"mc3d-tests/hand.hexex", "mc3d-tests/fancy_ring.hexex"})
     if (fs::exists(fs::path(o.data) / f)) files.push_back((fs::path(o.data) / f).string());
+  if (o.walls) {
+    bench_walls(o, files);
+    return 0;
+  }
   if (o.quick && files.size() > 4) files.erase(files.begin() + 2, files.end() - 2);
   bench_check(o, files);
 

@@ -18,6 +18,7 @@ struct IgmCliOptions {
   bool check = false, exact = false;
   int stiffening = -1;
   bool no_barrier = false, improve = false, cg = false;
+  bool no_sanitize = false;
 };
 
 Json check_json(const IgmCheck& c) {
@@ -91,7 +92,11 @@ int run_compute(IgmCliOptions o) {
   Stopwatch sw;
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
-  const ParamAnalysis pa = analyze(*pm);
+  Json sanitized;
+  ParamAnalysis pa;
+  if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized, &pa); rc != kOk)
+    return rc;
+  if (o.no_sanitize) pa = analyze(*pm);
   const double read_s = sw.seconds();
   double scale = o.scale > 0 ? o.scale : scale_for_hex_count(o.hexes, pa.parametric_volume);
 
@@ -166,6 +171,7 @@ int run_compute(IgmCliOptions o) {
   for (const StageTime& s : r.stages) stages[s.name] = s.seconds;
   if (!o.output.empty()) stages["write"] = write_s;
   j["stages"] = stages;
+  j["sanitize"] = sanitized;
   j["output"] = o.output;
   j["seconds"] = total.seconds();
   if (o.common.json) {
@@ -205,7 +211,9 @@ void register_igm(CLI::App& app, Commands& commands) {
       "incremental rounding baseline (--quantizer rounding); or --check a .hexex against "
       "Def. 3. Exit code 1 if the result (or the checked file) is not a valid integer-grid "
       "map; the map is still written.");
-  cmd->add_option("FILE", o->input, "Input .hexex file (exact seamless map, or the map to check)")
+  cmd->add_option("FILE", o->input,
+                  "Input .hexex file (seamless map, sanitized first unless truly seamless; or the "
+                  "map to --check, never sanitized)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_flag("--check", o->check,
@@ -235,6 +243,7 @@ void register_igm(CLI::App& app, Commands& commands) {
   cmd->add_flag("--cg", o->cg,
                 "Rounding: update with conjugate gradients between batches (CoMISo/AlgoHex) "
                 "instead of full re-solves");
+  add_no_sanitize(cmd, o->no_sanitize);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return o->check ? run_check(*o) : run_compute(*o); }});
 }

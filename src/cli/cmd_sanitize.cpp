@@ -81,6 +81,7 @@ int run_sanitize(SanitizeCmdOptions& o) {
   o.sanitize.logger = o.common.logger();
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
+  o.sanitize.align_walls = pm->has_walls;  // as the automatic sanitization of the other commands
   auto res = sanitize(*pm, o.sanitize);
   if (!res) return report_error(res.error(), o.common);
   const SanitizeReport& rep = res->report;
@@ -123,10 +124,11 @@ void register_sanitize(CLI::App& app, Commands& commands) {
   CLI::App* cmd = app.add_subcommand(
       "sanitize",
       "Make a floating-point seamless map truly seamless: snap transitions to the octahedral "
-      "group, align boundary, feature and singular entities, and solve for exact rational "
+      "group, align boundary, feature, wall and singular entities, and solve for exact rational "
       "charts (TrulySeamless3D approach). An input that already passes the exact check is "
-      "written unchanged. Exit code 4 if the map cannot be sanitized (not nearly seamless, "
-      "flipped tets), 5 if the result cannot be written as doubles without --exact");
+      "written unchanged. Exit code 3 if the input has flipped or degenerate tets (never "
+      "repaired), 4 if the map cannot be sanitized (not nearly seamless, a sanitized tet flips), "
+      "5 if the result cannot be written as doubles without --exact");
   cmd->add_option("IN", o->input, "Input .hexex file")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", o->output, "Output .hexex file (written atomically)")->required();
   cmd->add_flag("--exact", o->exact,

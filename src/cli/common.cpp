@@ -45,8 +45,9 @@ int report_error(const Error& e, const CommonOptions& o, Json extra) {
 void add_no_sanitize(CLI::App* cmd, bool& no_sanitize) {
   cmd->add_flag("--no-sanitize", no_sanitize,
                 "Do not sanitize the input automatically (by default a map that is not truly "
-                "seamless is first made exactly seamless, see `hexquant sanitize`); a map that is "
-                "not exactly seamless then fails with the error of the stage (exit code 3)");
+                "seamless, or whose wall faces are not axis-aligned, is first made exactly "
+                "seamless with aligned walls, see `hexquant sanitize`); a map that is not exactly "
+                "seamless then fails with the error of the stage (exit code 3)");
 }
 
 int sanitize_input(ParamMesh& pm, bool no_sanitize, const CommonOptions& o, Json& report,
@@ -63,12 +64,14 @@ int sanitize_input(ParamMesh& pm, bool no_sanitize, const CommonOptions& o, Json
     return kOk;
   }
   SanitizeOptions so;
+  so.align_walls = pm.has_walls;
   so.logger = log;
   auto s = ensure_truly_seamless(pm, so, analysis);
   if (!s) {
     Error e = s.error();
-    e.message = pm.source + ": " + e.message + " (the input must be nearly seamless; see "
-                "`hexquant sanitize --help`)";
+    e.message = pm.source + ": " + e.message;
+    if (e.code == ErrorCode::SanitizeFailed)
+      e.message += " (the input must be nearly seamless; see `hexquant sanitize --help`)";
     return report_error(e, o);
   }
   report["ran"] = s->ran;

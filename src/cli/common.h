@@ -47,9 +47,12 @@ void add_no_sanitize(CLI::App* cmd, bool& no_sanitize);
 /// The automatic sanitization of every command that needs an exactly seamless map: runs
 /// ensure_truly_seamless (seamless/seamless.h; an exact check only, when the map already passes)
 /// on `pm` unless `no_sanitize`, prints its line() via the logger and stores the report object
-/// {ran, skipped, max_displacement, max_displacement_relative, seconds} in `report`. Returns kOk,
-/// or the exit code after reporting the error (4 with the named reason if sanitization fails).
-/// `analysis` (optional) receives analyze() of the final map when sanitization ran or checked.
+/// {ran, skipped, max_displacement, max_displacement_relative, seconds} in `report`. The wall
+/// faces of a file with walls are checked and aligned too (SanitizeOptions::align_walls), so
+/// every command sanitizes a file the same way and the walls can build the motorcycle complex.
+/// Returns kOk, or the exit code after reporting the error (4 with the named reason if
+/// sanitization fails, 3 for flipped/degenerate input tets). `analysis` (optional) receives
+/// analyze() of the final map unless `no_sanitize`.
 int sanitize_input(ParamMesh& pm, bool no_sanitize, const CommonOptions& o, Json& report,
                    ParamAnalysis* analysis = nullptr);
 

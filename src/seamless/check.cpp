@@ -58,7 +58,8 @@ std::string SeamlessCheck::message() const {
     parts.push_back(clause("(T)", non_seamless_faces, "interior faces without one Oct transition",
                            "face"));
   if (!unaligned_faces.empty())
-    parts.push_back(clause("(B)", unaligned_faces, "boundary/feature faces not axis-aligned", "face"));
+    parts.push_back(clause("(B)", unaligned_faces, "boundary/feature/wall faces not axis-aligned",
+                           "face"));
   if (!unaligned_singular_edges.empty())
     parts.push_back(clause("(S)", unaligned_singular_edges,
                            "singular edges not constant in exactly two coordinates", "edge"));
@@ -76,7 +77,7 @@ std::string SeamlessCheck::message() const {
   return s;
 }
 
-SeamlessCheck check_truly_seamless(const ParamMesh& pm, const ParamAnalysis& pa) {
+SeamlessCheck check_truly_seamless(const ParamMesh& pm, const ParamAnalysis& pa, bool walls) {
   const TetMesh& m = pm.mesh;
   SeamlessCheck c;
   c.non_seamless_faces = pa.non_seamless_faces;
@@ -84,12 +85,14 @@ SeamlessCheck check_truly_seamless(const ParamMesh& pm, const ParamAnalysis& pa)
     if (pa.param_sign[t] < 0) c.inverted_tets.push_back(t);
     if (pa.param_sign[t] == 0) c.degenerate_tets.push_back(t);
   }
-  // (B): boundary faces from the analysis; feature faces on both sides.
+  // (B): boundary faces from the analysis; feature (and wall) faces on both sides.
   std::vector<char> bad_face(m.n_faces(), 0);
   for (int f : pa.unaligned_boundary_faces) bad_face[f] = 1;
-  if (pm.has_features) {
+  const bool features = pm.has_features, wall_faces = walls && pm.has_walls;
+  if (features || wall_faces) {
     for (int f = 0; f < m.n_faces(); ++f) {
-      if (!pm.feature_face[f] || bad_face[f]) continue;
+      const bool aligned = (features && pm.feature_face[f]) || (wall_faces && pm.wall_face[f]);
+      if (!aligned || bad_face[f]) continue;
       for (int s = 0; s < 2; ++s) {
         const int t = m.halfface_tet(2 * f + s);
         if (t >= 0 && !face_aligned_in(pm, t, f)) bad_face[f] = 1;

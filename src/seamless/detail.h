@@ -47,10 +47,20 @@ std::vector<SnapIssue> resolve_rotations(const ParamMesh& pm, Working& w,
                                          const std::vector<SnapIssue>& pending,
                                          const std::vector<std::vector<int>>& candidates);
 
-/// Boundary faces whose two least varying coordinates are both nearly constant (needles) take
-/// the axis of an already decided boundary neighbour on the same plane (same transported axis
-/// and outward normal across their common edge), repeatedly; `var` holds each face's variation
-/// per axis. Returns the faces that no neighbour decides.
+/// Faces that must lie on one axis plane: boundary faces, feature faces and (with
+/// SanitizeOptions::align_walls) the file's wall faces.
+inline bool is_aligned_face(const ParamMesh& pm, int f, const SanitizeOptions& o) {
+  return pm.mesh.is_boundary_face(f) || (pm.has_features && pm.feature_face[f]) ||
+         (o.align_walls && pm.has_walls && pm.wall_face[f]);
+}
+
+/// Aligned faces whose two least varying coordinates are both nearly constant (needles) take
+/// the axis of an already decided neighbour on the same plane, repeatedly: a boundary face that
+/// of its boundary neighbour with the same transported axis and outward normal across their
+/// common edge; an interior (feature/wall) face that of the other aligned face at an edge with
+/// exactly two aligned faces and identity holonomy (where the sheet continues without a
+/// crossing). `var` holds each face's variation per axis. Returns the faces that no neighbour
+/// decides.
 std::vector<SnapIssue> resolve_alignments(const ParamMesh& pm, Working& w,
                                           const std::vector<SnapIssue>& pending,
                                           const std::vector<std::array<double, 3>>& var,

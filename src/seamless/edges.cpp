@@ -52,6 +52,36 @@ bool across_boundary_edge(const TetMesh& m, const Working& w, int e, int f, int&
   return true;
 }
 
+// For interior edge e with identity holonomy and exactly two aligned faces f and `other`: the
+// rotation mapping the chart of other's tet (halfface_tet(2 other)) into the chart of f's tet.
+bool across_sheet_edge(const ParamMesh& pm, const Working& w, const SanitizeOptions& o, int e,
+                       int f, int& other, Rotation& to_f) {
+  const TetMesh& m = pm.mesh;
+  if (m.is_boundary_edge(e)) return false;
+  const auto tets = m.edge_tets(e);
+  const auto faces = m.edge_faces(e);
+  const std::size_t n = tets.size();
+  other = -1;
+  for (int g : faces) {
+    if (g == f || !is_aligned_face(pm, g, o)) continue;
+    if (other >= 0) return false;  // a crossing of sheets
+    other = g;
+  }
+  if (other < 0) return false;
+  // to_first[k] maps the chart of tets[k] into the chart of tets[0].
+  std::vector<Rotation> to_first(n + 1, Rotation::identity());
+  for (std::size_t k = 0; k < n; ++k)
+    to_first[k + 1] =
+        to_first[k] * halfface_rotation(w, halfface_in(m, faces[(k + 1) % n], tets[k])).inverse();
+  if (!to_first[n].is_identity()) return false;  // singular: transport depends on the way round
+  auto index_of = [&](int t) {
+    return static_cast<std::size_t>(std::find(tets.begin(), tets.end(), t) - tets.begin());
+  };
+  const std::size_t i = index_of(m.halfface_tet(2 * f)), j = index_of(m.halfface_tet(2 * other));
+  to_f = to_first[i].inverse() * to_first[j];
+  return true;
+}
+
 }  // namespace
 
 std::vector<SnapIssue> resolve_rotations(const ParamMesh& pm, Working& w,
@@ -132,12 +162,16 @@ std::vector<SnapIssue> resolve_alignments(const ParamMesh& pm, Working& w,
         const int e = m.find_edge(fv[k], fv[(k + 1) % 3]);
         int g;
         Rotation to_f;
-        if (!m.is_boundary_edge(e) || !across_boundary_edge(m, w, e, f, g, to_f)) continue;
+        const bool boundary = m.is_boundary_face(f);
+        if (boundary ? !m.is_boundary_edge(e) || !across_boundary_edge(m, w, e, f, g, to_f)
+                     : !across_sheet_edge(pm, w, o, e, f, g, to_f))
+          continue;
         if (!decided[g] || w.axis[g] < 0) continue;
         int sign;
         const int slot = to_f.image_of_axis(w.axis[g], sign);
         if (!(var[i][slot] <= o.snap_tolerance * pending[i].scale)) continue;
-        if (sign * outward_sign(m, w, g, w.axis[g]) != outward_sign(m, w, f, slot)) continue;
+        if (boundary && sign * outward_sign(m, w, g, w.axis[g]) != outward_sign(m, w, f, slot))
+          continue;
         ++votes[slot];  // g lies on the same plane as f would with axis `slot`
       }
       int best = -1;

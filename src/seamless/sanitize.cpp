@@ -18,8 +18,9 @@ std::string id_list(const std::vector<int>& ids, std::size_t shown = 10) {
   return s;
 }
 
-Error failure(const std::string& what, std::vector<int> offending = {}) {
-  return make_error(ErrorCode::SanitizeFailed, "sanitize: " + what, std::move(offending));
+Error failure(const std::string& what, std::vector<int> offending = {},
+              ErrorCode code = ErrorCode::SanitizeFailed) {
+  return make_error(code, "sanitize: " + what, std::move(offending));
 }
 
 std::string sci(double x) {
@@ -40,7 +41,8 @@ double bbox_diagonal(const ParamMesh& pm) {
   return norm(hi - lo);
 }
 
-Error flipped_error(const char* whose, const SeamlessCheck& c) {
+// Flipped input is invalid input (never repaired); a flipped result is a sanitization failure.
+Error flipped_error(const char* whose, const SeamlessCheck& c, ErrorCode code) {
   std::vector<int> bad = c.inverted_tets;
   bad.insert(bad.end(), c.degenerate_tets.begin(), c.degenerate_tets.end());
   std::string msg = std::string(whose) + " has " + std::to_string(c.inverted_tets.size()) +
@@ -48,7 +50,7 @@ Error flipped_error(const char* whose, const SeamlessCheck& c) {
                     " degenerate tets in parameter space";
   if (!c.inverted_tets.empty()) msg += "; flipped: tet " + id_list(c.inverted_tets);
   if (!c.degenerate_tets.empty()) msg += "; degenerate: tet " + id_list(c.degenerate_tets);
-  return failure(msg, std::move(bad));
+  return failure(msg, std::move(bad), code);
 }
 
 Error snap_error(const std::vector<SnapIssue>& issues, const SanitizeOptions& o) {
@@ -64,7 +66,7 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
                            const SanitizeOptions& o, const Stopwatch& sw) {
   const Logger& log = o.logger;
   if (!input_check.inverted_tets.empty() || !input_check.degenerate_tets.empty())
-    return flipped_error("input", input_check);
+    return flipped_error("input", input_check, ErrorCode::InvalidInput);
 
   Working w;
   w.value = pm.chart;
@@ -96,10 +98,10 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
     out.chart = std::move(sol.value);
     for (std::size_t i = 0; i < out.chart.size(); ++i) out.chart_d[i] = to_double(out.chart[i]);
     ParamAnalysis pa = analyze(out);
-    SeamlessCheck c = check_truly_seamless(out, pa);
+    SeamlessCheck c = check_truly_seamless(out, pa, o.align_walls);
     if (!c.ok()) {
       if (!c.inverted_tets.empty() || !c.degenerate_tets.empty())
-        return flipped_error("sanitized map", c);
+        return flipped_error("sanitized map", c, ErrorCode::SanitizeFailed);
       const bool only_edges = c.non_seamless_faces.empty() && c.unaligned_faces.empty() &&
                               c.unaligned_feature_edges.empty();
       if (round > 0 || !only_edges)
@@ -152,7 +154,7 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
   }
   rep.already_seamless = input_check.ok();
   rep.seconds = sw.seconds();
-  log.info("sanitize: ran, max displacement " + sci(rep.max_displacement) + " (" +
+  log.verbose("sanitize: ran, max displacement " + sci(rep.max_displacement) + " (" +
            sci(rep.max_displacement_relative) + " of bbox), " + std::to_string(rep.sheets()) +
            " sheets, " + std::to_string(rep.nodes) + " nodes, " + std::to_string(rep.seconds) +
            " s");
@@ -164,7 +166,7 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
 Result<SanitizeResult> sanitize(const ParamMesh& pm, const SanitizeOptions& o) {
   Stopwatch sw;
   ParamAnalysis pa = analyze(pm);
-  SeamlessCheck check = check_truly_seamless(pm, pa);
+  SeamlessCheck check = check_truly_seamless(pm, pa, o.align_walls);
   if (check.ok() && !o.force) {
     SanitizeResult res;
     res.mesh = pm;
@@ -196,7 +198,7 @@ Result<SanitizeSummary> ensure_truly_seamless(ParamMesh& pm, const SanitizeOptio
                                               ParamAnalysis* analysis) {
   Stopwatch sw;
   ParamAnalysis pa = analyze(pm);
-  SeamlessCheck check = check_truly_seamless(pm, pa);
+  SeamlessCheck check = check_truly_seamless(pm, pa, o.align_walls);
   SanitizeSummary s;
   if (check.ok() && !o.force) {
     if (analysis) *analysis = std::move(pa);

@@ -43,7 +43,8 @@ namespace hexquant {
 struct SeamlessCheck {
   /// (T) interior faces without one Oct rotation + one translation for all three vertices.
   std::vector<int> non_seamless_faces;
-  /// (B) boundary faces and feature faces (either side) without exactly one constant coordinate.
+  /// (B) boundary faces and feature faces (either side) without exactly one constant coordinate;
+  /// with `walls`, also interior wall faces.
   std::vector<int> unaligned_faces;
   /// (S) singular edges not constant in exactly two coordinates in every incident chart.
   std::vector<int> unaligned_singular_edges;
@@ -66,8 +67,10 @@ struct SeamlessCheck {
 };
 
 /// Exact check of (T), (B), (S), (E), (O). `pa` must be analyze(pm) with singularities.
-/// Linear in the mesh size; exact (no tolerance).
-SeamlessCheck check_truly_seamless(const ParamMesh& pm, const ParamAnalysis& pa);
+/// With `walls` (and pm.has_walls), (B) also covers the wall faces of the file on both sides,
+/// as the motorcycle complex built from them requires. Linear in the mesh size; exact.
+SeamlessCheck check_truly_seamless(const ParamMesh& pm, const ParamAnalysis& pa,
+                                   bool walls = false);
 
 struct SanitizeOptions {
   /// Sanitize even if the input passes the exact check (TS3D's --force-sanitization).
@@ -77,6 +80,11 @@ struct SanitizeOptions {
   /// the input uses many small charts). The output is in the new charts; displacements are
   /// measured in each tet's own input chart (re-charting is a rigid change of chart).
   bool recharts = false;
+  /// Also align the wall faces of the file (ParamMesh::wall_face), like feature faces: each is
+  /// snapped to one axis and lies exactly on its plane on both sides, and the check includes
+  /// them (check_truly_seamless(..., walls = true)). For callers that build the motorcycle
+  /// complex from the file's walls; walls that are not nearly axis-aligned then fail snapping.
+  bool align_walls = false;
   /// Snapping criterion, per face, in units of the face's longest parametric edge L (both
   /// sides): the best of the 24 rotations must have residual rho1 <= snap_tolerance * L
   /// (residual = Euclidean norm of the mismatch of the three rotated edge vectors), and the second
@@ -109,7 +117,7 @@ struct SanitizeReport {
   /// measured in the tet's own input chart; and the same divided by the diagonal of the
   /// parametric bounding box of the input (all corners of all charts).
   double max_displacement = 0, max_displacement_relative = 0, bbox_diagonal = 0;
-  int cut_sheets = 0, boundary_sheets = 0, feature_sheets = 0;
+  int cut_sheets = 0, boundary_sheets = 0, feature_sheets = 0;  ///< feature: incl. wall sheets
   int sheets() const { return cut_sheets + boundary_sheets + feature_sheets; }
   int cut_faces = 0;       ///< interior faces with a non-identity transition (after re-charting)
   int branch_edges = 0;    ///< singular, feature and non-manifold sheet-crossing edges
@@ -133,8 +141,9 @@ struct SanitizeResult {
 };
 
 /// Returns a truly seamless copy of `pm` (or `pm` itself, ran == false, when it already passes
-/// the check and options.force is off). Errors, all ErrorCode::SanitizeFailed (CLI exit 4):
-///  - "input has N flipped/degenerate tets in parameter space: ..." (never repaired);
+/// the check and options.force is off). Errors:
+///  - "input has N flipped/degenerate tets in parameter space: ..." (never repaired; this one is
+///    ErrorCode::InvalidInput, CLI exit 3, as in every stage; all others SanitizeFailed, exit 4);
 ///  - "input is not nearly seamless: rotation snapping at face F is ambiguous/too far ..."
 ///    (also for boundary/feature faces and feature edges that are not nearly aligned);
 ///  - "sanitized map has N flipped/degenerate tets: ..." (snapping moved a vertex of a sliver);

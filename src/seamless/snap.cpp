@@ -38,7 +38,7 @@ std::string describe(const SnapIssue& s, const SanitizeOptions& o) {
              fmt(s.best) + ", second best " + fmt(s.second) + ", longest edge " + fmt(s.scale) +
              crit + ")";
     case SnapIssue::Kind::Alignment:
-      return std::string("boundary/feature face ") + std::to_string(s.element) +
+      return std::string("boundary/feature/wall face ") + std::to_string(s.element) +
              (too_far ? " is not nearly axis-aligned" : " has an ambiguous alignment axis") +
              " (least varying coordinate varies by " + fmt(s.best) + ", second least by " +
              fmt(s.second) + ", longest edge " + fmt(s.scale) + crit + ")";
@@ -66,7 +66,7 @@ std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const Sanitiz
     const int ta = m.halfface_tet(2 * f), tb = m.halfface_tet(2 * f + 1);
     Vec3d pa[3];
     for (int k = 0; k < 3; ++k) pa[k] = corner(ta, fv[k]);
-    const bool aligned = m.is_boundary_face(f) || (pm.has_features && pm.feature_face[f]);
+    const bool aligned = is_aligned_face(pm, f, o);
     if (tb >= 0) {
       Vec3d pb[3];
       for (int k = 0; k < 3; ++k) pb[k] = corner(tb, fv[k]);
@@ -116,12 +116,8 @@ std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const Sanitiz
         issues.push_back(issue);
       } else if (!(var[1].first >= o.snap_margin * var[0].first) || !(var[1].first > 0)) {
         // Nearly constant in two coordinates (a needle face): decided by its neighbours.
-        if (m.is_boundary_face(f)) {
-          pending.push_back(issue);
-          pending_var.push_back(by_axis);
-        } else {
-          issues.push_back(issue);
-        }
+        pending.push_back(issue);
+        pending_var.push_back(by_axis);
       }
       w.axis[f] = static_cast<std::int8_t>(var[0].second);
     }

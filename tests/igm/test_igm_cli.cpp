@@ -114,7 +114,8 @@ TEST(IgmCli, RejectsAMapThatIsNotExactlySeamless) {
   pm.chart[0][0] += Rational(1, 1000);  // breaks the transitions of tet 0's faces
   const std::string path = dir + "/broken.hexex";
   ASSERT_TRUE(write_hexex(path, to_hexex(pm)).ok());
-  const auto r = run_cli({"igm", path, "--hexes", "10", "-q"});
+  // (Without --no-sanitize the automatic sanitization would repair this small defect.)
+  const auto r = run_cli({"igm", path, "--hexes", "10", "-q", "--no-sanitize"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("not exactly seamless"), std::string::npos) << r.err;
 }

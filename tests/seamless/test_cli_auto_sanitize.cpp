@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Automatic sanitization in the commands that need exact input (mc, trace, quantize) and the
+// Automatic sanitization in the commands that need exact input (mc, trace, quantize, igm) and the
 // truly-seamless report of info: a floating-point copy of a generated exact map (1e-8 relative
 // noise) is sanitized and gives the same result as the exact map; --no-sanitize makes the stage
 // reject it; hopeless noise (1e-1) exits 4.
@@ -159,6 +159,25 @@ TEST(AutoSanitize, Quantize) {
   expect_failures(q, c);
 }
 
+TEST(AutoSanitize, IntegerGridMap) {
+  const Case c = l_polycube();
+  const std::vector<std::string> igm = {"igm", "--quantizer", "rounding", "--scale", "1"};
+  const auto exact = run_ok(igm, c.exact, false);
+  const auto noisy = run_ok(igm, c.noisy, true);
+  ASSERT_FALSE(exact.empty());
+  ASSERT_FALSE(noisy.empty());
+  // Scale 1 on the L of three unit cubes: rounding keeps the grid, 3 hexes.
+  EXPECT_EQ(exact["hexes"], 3);
+  EXPECT_EQ(noisy["hexes"], 3);
+  EXPECT_EQ(noisy["valid_igm"], true);
+  EXPECT_EQ(noisy["inverted_tets"], 0);
+  expect_failures({"igm", "--quantizer", "rounding", "--scale", "1"}, c);
+  // --check judges the file as it is: never sanitized, no report.
+  const auto chk = test::run_cli({"igm", "--check", c.noisy, "--json"});
+  EXPECT_EQ(chk.exit_code, 1) << chk.err;
+  EXPECT_FALSE(chk.json().contains("sanitize"));
+}
+
 TEST(AutoSanitize, InfoReportsWithoutSanitizing) {
   const Case c = prism5();
   const auto exact = test::run_cli({"info", c.exact, "--json"});
@@ -174,7 +193,7 @@ TEST(AutoSanitize, InfoReportsWithoutSanitizing) {
 }
 
 TEST(AutoSanitize, HelpNamesTheSwitch) {
-  for (const char* cmd : {"mc", "trace", "quantize"}) {
+  for (const char* cmd : {"mc", "trace", "quantize", "igm"}) {
     const auto r = test::run_cli({cmd, "--help"});
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_NE(r.out.find("--no-sanitize"), std::string::npos) << cmd;

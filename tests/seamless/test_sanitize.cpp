@@ -308,7 +308,7 @@ TEST(SanitizeFailure, FlippedInputTetsAreListed) {
   std::swap(pm.chart_d[4 * 3 + 1], pm.chart_d[4 * 3 + 2]);
   auto r = sanitize(pm);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, ErrorCode::SanitizeFailed);
+  EXPECT_EQ(r.error().code, ErrorCode::InvalidInput);
   EXPECT_NE(r.error().message.find("input has 1 flipped and 0 degenerate tets"), std::string::npos)
       << r.error().message;
   EXPECT_EQ(r.error().offending, std::vector<int>{3});
