@@ -22,6 +22,7 @@ int run(int argc, char** argv) {
   register_trace(app, commands);
   register_quantize(app, commands);
   register_igm(app, commands);
+  register_mesh(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

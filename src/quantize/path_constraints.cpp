@@ -226,28 +226,45 @@ Result<PathConstraintSet> extract_path_constraints(const MotorcycleComplex& mc, 
     return true;
   };
 
-  // One anchor per critical entity: its node nearest to the root.
+  // Per critical entity the components it fixes, at its node nearest to the root (the anchor)
+  // and, for links, at every other node too: a link may turn at a regular node (two singular arcs
+  // meeting at an angle), after which other components are constant. Feature vertices are fixed
+  // in all components. Redundant rows are detected exactly by the integer-grid map's eliminator.
+  // Entity -1: all components.
+  auto constrain = [&](int n, int entity) -> Result<bool> {
+    if (n == root) return true;  // pinned at the origin already
+    walker.start(root_vertex, out.root_tet);
+    if (!walk(tree_path(n))) {
+      return make_error(ErrorCode::StageFailed,
+                        "path constraints: cannot follow the arc path to node " +
+                            std::to_string(n) + " through the tet mesh");
+    }
+    // fixed_axes reads the chart of the tet the walk ends in.
+    const int mask = entity < 0 ? 7 : fixed_axes(mc, ent, ix, entity, NodeId(n), walker.tet());
+    if (mask != 0)
+      out.constraints.push_back(walker.finish({(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0}));
+    return true;
+  };
   for (int e = 0; e < static_cast<int>(ent.entities.size()); ++e) {
     int anchor = -1;
+    std::vector<int> nodes;
     for (int n = 0; n < mc.n_nodes(); ++n) {
       const auto& es = ent.node_entities[n];
       if (!seen[n] || std::find(es.begin(), es.end(), e) == es.end()) continue;
+      nodes.push_back(n);
       if (anchor < 0 || depth[n] < depth[anchor]) anchor = n;
     }
     if (anchor < 0) {
       return make_error(ErrorCode::StageFailed, "path constraints: " + ent.entities[e].name +
                                                     " is not connected to the root");
     }
-    if (anchor == root) continue;  // pinned at the origin already
-    walker.start(root_vertex, out.root_tet);
-    if (!walk(tree_path(anchor))) {
-      return make_error(ErrorCode::StageFailed,
-                        "path constraints: cannot follow the arc path to node " +
-                            std::to_string(anchor) + " through the tet mesh");
-    }
-    const int mask = fixed_axes(mc, ent, ix, e, NodeId(anchor), walker.tet());
-    if (mask == 0) continue;
-    out.constraints.push_back(walker.finish({(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0}));
+    if (ent.entities[e].kind != Entity::Kind::Link) nodes = {anchor};
+    for (int n : nodes)
+      if (auto ok = constrain(n, e); !ok) return ok.error();
+  }
+  for (int n = 0; n < mc.n_nodes(); ++n) {
+    if (!mc.nodes[n].feature || !seen[n]) continue;
+    if (auto ok = constrain(n, -1); !ok) return ok.error();
   }
   // Generator cycles of the volume: root -> cycle start -> around -> back to the root.
   for (const GeneratorCycle& g : generator_cycles(ix, ent)) {

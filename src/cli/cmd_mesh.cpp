@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+// hexquant mesh IN.hexex -o OUT.mesh: the whole pipeline (src/pipeline) in one command.
+#include <cstdio>
+
+#include "cli/common.h"
+#include "cli/extract_report.h"
+#include "pipeline/pipeline.h"
+
+namespace hexquant::cli {
+namespace {
+
+struct MeshCliOptions {
+  CommonOptions common;
+  std::string input, output, igm_output;
+  double hexes = 0, scale = 0;
+  std::string range = "integer", quantizer = "qgp";
+  bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
+  bool require_positive = false;
+  double time_limit = 300;
+};
+
+ArcRange parse_range(const std::string& r) {
+  return r == "positive" ? ArcRange::Positive
+         : r == "nonnegative" ? ArcRange::NonNegative
+                              : ArcRange::Integer;
+}
+
+int run_mesh(const MeshCliOptions& o) {
+  Stopwatch total, sw;
+  const Logger log = o.common.logger();
+  auto format = hex_format_for(o.output);
+  if (!format) return report_error(format.error(), o.common);
+  auto pm = load_param_mesh(o.input);
+  if (!pm) return report_error(pm.error(), o.common);
+  const double read_s = sw.seconds();
+  log.info("read: " + std::to_string(pm->mesh.n_tets()) + " tets from " + o.input);
+
+  PipelineOptions po;
+  po.quantizer = o.quantizer == "rounding" ? Quantizer::Rounding : Quantizer::Qgp;
+  po.target_hexes = o.hexes;
+  po.scale = o.scale > 0 ? o.scale : 1.0;
+  po.range = parse_range(o.range);
+  po.sanitize = !o.no_sanitize;
+  po.walls_from_input = o.walls_from_input;
+  po.quantize_time_limit = o.time_limit;
+  po.require_positive_jacobian = o.require_positive;
+  po.logger = log;
+  auto r = run_pipeline(std::move(*pm), po);
+  if (!r) return report_error(r.error(), o.common);
+
+  bool written = false;
+  double write_s = 0;
+  sw.reset();
+  if (r->mesh && (r->ok() || o.keep_invalid)) {
+    if (auto w = write_hex_mesh(o.output, *r->mesh); !w) return report_error(w.error(), o.common);
+    written = true;
+    write_s = sw.seconds();
+    log.info("write: " + o.output);
+  }
+  if (!o.igm_output.empty() && r->igm) {
+    auto w = write_hexex(o.igm_output, to_hexex(r->igm->map));
+    if (!w) return report_error(w.error(), o.common);
+  }
+
+  Json j = Json::object();
+  if (r->mesh && r->mesh_report) {
+    j = hex_report_json(o.input, o.output, *r->extract_stats, *r->mesh, *r->mesh_report,
+                        *r->reference);
+  } else {
+    j["file"] = o.input;
+    j["output"] = o.output;
+    j["hexes"] = 0;
+    j["min_scaled_jacobian"] = nullptr;
+    j["mean_scaled_jacobian"] = nullptr;
+    j["negative_jacobian_hexes"] = nullptr;
+    j["valid_mesh"] = false;
+  }
+  j["ok"] = r->ok();
+  j["failed_stage"] = r->failed_stage;
+  j["verdict"] = r->ok() ? "every check passed" : r->verdict;
+  j["warnings"] = r->warnings;
+  j["quantizer"] = to_string(r->quantizer);
+  j["range"] = to_string(po.range);
+  j["target_hexes"] = o.hexes;
+  j["scale"] = r->scale;
+  j["quantized_hexes"] = r->quantized_hexes();
+  j["input_tets"] = r->input_tets;
+  j["tets"] = r->tets;
+  j["sanitized"] = r->sanitized;
+  j["sanitize_max_displacement"] = r->sanitize_max_displacement;
+  if (r->quantizer == Quantizer::Qgp) {
+    Json c = Json::object();
+    c["blocks"] = r->blocks;
+    c["patches"] = r->patches;
+    c["arcs"] = r->arcs;
+    c["nodes"] = r->nodes;
+    j["complex"] = c;
+    if (r->quantization) {
+      Json q = Json::object();
+      q["valid"] = r->quantization_check.valid;
+      q["optimal"] = r->quantization->optimal;
+      q["objective"] = r->quantization->objective;
+      q["zero_arcs"] = r->quantization->zero_arcs;
+      q["negative_arcs"] = r->quantization->negative_arcs;
+      q["iterations"] = r->quantization->iterations;
+      q["path_constraints"] = r->path_constraints;
+      j["quantization"] = q;
+    }
+  }
+  if (r->igm) {
+    const IgmReport& ir = r->igm->report;
+    Json g = Json::object();
+    g["valid_igm"] = ir.valid_igm;
+    g["inverted_tets_before"] = ir.inverted_tets_before;
+    g["inverted_tets"] = ir.inverted_tets;
+    g["min_det"] = ir.min_det;
+    g["mean_det"] = ir.mean_det;
+    g["stiffening_iterations"] = ir.stiffening_iterations;
+    g["barrier_iterations"] = ir.barrier_iterations;
+    j["igm"] = g;
+  }
+  j["written"] = written;
+  Json stages = Json::object();
+  stages["read"] = read_s;
+  for (const auto& s : r->stages) stages[s.name] = s.seconds;
+  if (written) stages["write"] = write_s;
+  j["stage_seconds"] = stages;
+  j["seconds"] = total.seconds();
+
+  if (o.common.json) {
+    print_json(j);
+  } else if (r->mesh && r->mesh_report) {
+    print_hex_report(j);
+  }
+  if (!r->ok()) {
+    log.info("FAILED at stage " + r->failed_stage + ": " + r->verdict +
+             (written ? " (mesh written anyway: --keep-invalid)" : " (nothing written)"));
+    return kCheckFailed;
+  }
+  for (const auto& w : r->warnings) log.info("warning: " + w);
+  log.info("done: " + std::to_string(r->mesh->n_hexes()) + " hexes, every check passed, " +
+           std::to_string(j["seconds"].get<double>()) + " s");
+  return kOk;
+}
+
+}  // namespace
+
+void register_mesh(CLI::App& app, Commands& commands) {
+  auto o = std::make_shared<MeshCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "mesh",
+      "The whole pipeline: seamless map -> motorcycle complex -> quantization -> integer-grid "
+      "map -> hex mesh, every stage checked (exit 0 only if the mesh passed every check)");
+  cmd->add_option("IN", o->input, "Input .hexex file (tet mesh + seamless parametrization)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o->output, "Output hex mesh (.mesh, .vtk or .ovm)")->required();
+  cmd->add_option("--hexes", o->hexes,
+                  "Target number of hexes N (scale s = cbrt(N / parametric volume))")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--scale", o->scale, "Scale s of the parametrization (default 1)")
+      ->check(CLI::PositiveNumber)
+      ->excludes("--hexes");
+  cmd->add_option("--range", o->range,
+                  "Arc length range of the quantization: positive (Z>0), nonnegative (Z>=0) or "
+                  "integer (Z, coarsest; default)")
+      ->check(CLI::IsMember({"positive", "nonnegative", "integer"}));
+  cmd->add_option("--quantizer", o->quantizer,
+                  "qgp: guaranteed-valid quantization (default); rounding: the classical "
+                  "incremental rounding baseline")
+      ->check(CLI::IsMember({"qgp", "rounding"}));
+  cmd->add_flag("--walls-from-input", o->walls_from_input,
+                "Build the motorcycle complex from the input's wall section instead of tracing");
+  cmd->add_flag("--no-sanitize", o->no_sanitize,
+                "Require an exactly seamless input instead of sanitizing it first");
+  cmd->add_option("--time-limit", o->time_limit, "Seconds for the quantization's IQP solves")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--require-positive", o->require_positive,
+                "Count hexes with a negative scaled Jacobian as a failed check (default: warn)");
+  cmd->add_option("--igm", o->igm_output, "Also write the integer-grid map (.hexex)");
+  cmd->add_flag("--keep-invalid", o->keep_invalid,
+                "Write the hex mesh even if a check failed (exit code stays 1)");
+  add_common(cmd, o->common);
+  commands.push_back({cmd, [o] { return run_mesh(*o); }});
+}
+
+}  // namespace hexquant::cli
