@@ -7,13 +7,17 @@
 #include "igm/igm.h"
 #include "io/hexex.h"
 #include "param/param.h"
+#include "pipeline/pipeline.h"
 
 namespace hexquant::cli {
 namespace {
 
 struct IgmCliOptions {
   CommonOptions common;
-  std::string input, output, constraints, quantizer;  // quantizer "" = qgp iff --constraints
+  std::string input, output, constraints, quantizer = "qgp";
+  std::string range = "integer";
+  bool walls_from_input = false;
+  double time_limit = 300;
   double hexes = 0, scale = 0;
   bool check = false, exact = false;
   int stiffening = -1;
@@ -75,19 +79,12 @@ int run_check(const IgmCliOptions& o) {
 int run_compute(IgmCliOptions o) {
   Stopwatch total;
   const Logger log = o.common.logger();
-  if (o.quantizer.empty()) o.quantizer = o.constraints.empty() ? "rounding" : "qgp";
   const bool qgp = o.quantizer == "qgp";
-  if (qgp && o.constraints.empty()) {
-    return report_error(make_error(ErrorCode::Usage,
-                                   "--quantizer qgp needs --constraints FILE (a path-constraint "
-                                   "file written by the quantization stage)"),
-                        o.common);
-  }
-  if (!qgp && !(o.hexes > 0) && !(o.scale > 0)) {
+  if (!o.constraints.empty() && !qgp) {
     return report_error(
-        make_error(ErrorCode::Usage, "--quantizer rounding needs --hexes N or --scale s"),
-        o.common);
+        make_error(ErrorCode::Usage, "--constraints needs --quantizer qgp"), o.common);
   }
+  if (o.constraints.empty() && !(o.hexes > 0) && !(o.scale > 0)) o.scale = 1.0;
   Stopwatch sw;
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
@@ -101,7 +98,39 @@ int run_compute(IgmCliOptions o) {
   inj.improve_valid = o.improve;
 
   Result<IgmResult> res = make_error(ErrorCode::StageFailed, "igm: not run");
-  if (qgp) {
+  Json quantized = nullptr;  // the in-process quantization's facts
+  std::vector<PipelineStage> pipeline_stages;
+  if (qgp && o.constraints.empty()) {
+    // Quantize in-process (src/pipeline, stopping after the map): sanitize, MC, quantization,
+    // path constraints, integer-grid map.
+    PipelineOptions po;
+    po.target_hexes = o.hexes;
+    po.scale = o.scale > 0 ? o.scale : 1.0;
+    po.range = o.range == "positive"      ? ArcRange::Positive
+               : o.range == "nonnegative" ? ArcRange::NonNegative
+                                          : ArcRange::Integer;
+    po.walls_from_input = o.walls_from_input;
+    po.quantize_time_limit = o.time_limit;
+    po.injectivity = inj;
+    po.extract = false;
+    po.logger = log;
+    auto pr = run_pipeline(std::move(*pm), po);
+    if (!pr) return report_error(pr.error(), o.common);
+    if (!pr->igm) {
+      return report_error(make_error(ErrorCode::StageFailed,
+                                     o.input + ": " + pr->failed_stage + ": " + pr->verdict),
+                          o.common);
+    }
+    quantized = Json::object();
+    quantized["quantized_hexes"] = pr->quantized_hexes();
+    quantized["blocks"] = pr->blocks;
+    quantized["arcs"] = pr->arcs;
+    quantized["path_constraints"] = pr->path_constraints;
+    quantized["tets"] = pr->tets;
+    quantized["range"] = to_string(po.range);
+    pipeline_stages = pr->stages;
+    res = std::move(*pr->igm);
+  } else if (qgp) {
     auto pcs = read_path_constraints(o.constraints);
     if (!pcs) return report_error(pcs.error(), o.common);
     if (!(scale > 0)) scale = pcs->scale;
@@ -138,6 +167,7 @@ int run_compute(IgmCliOptions o) {
   j["scale"] = r.scale;
   j["hexes"] = r.hexes;
   if (qgp) j["expected_hexes"] = r.expected_hexes;
+  if (!quantized.is_null()) j["quantization"] = quantized;
   j["volume"] = r.volume.get_d();
   j["inverted_tets_before"] = r.inverted_tets_before;
   j["inverted_tets"] = r.inverted_tets;
@@ -163,7 +193,9 @@ int run_compute(IgmCliOptions o) {
   j["check"] = check_json(r.check);
   Json stages = Json::object();
   stages["read+analysis"] = read_s;
-  for (const StageTime& s : r.stages) stages[s.name] = s.seconds;
+  for (const PipelineStage& s : pipeline_stages) stages[s.name] = s.seconds;
+  if (pipeline_stages.empty())
+    for (const StageTime& s : r.stages) stages[s.name] = s.seconds;
   if (!o.output.empty()) stages["write"] = write_s;
   j["stages"] = stages;
   j["output"] = o.output;
@@ -201,8 +233,10 @@ void register_igm(CLI::App& app, Commands& commands) {
   CLI::App* cmd = app.add_subcommand(
       "igm",
       "Compute an integer-grid map (paper Sec. 6) from an exact seamless map: quantized "
-      "from path constraints (--quantizer qgp --constraints FILE) or by the classical "
-      "incremental rounding baseline (--quantizer rounding); or --check a .hexex against "
+      "from the guaranteed-valid quantization (--quantizer qgp, default: motorcycle complex, "
+      "quantization and path constraints in-process, or the path constraints of "
+      "--constraints FILE) or by the classical incremental rounding baseline "
+      "(--quantizer rounding); or --check a .hexex against "
       "Def. 3. Exit code 1 if the result (or the checked file) is not a valid integer-grid "
       "map; the map is still written.");
   cmd->add_option("FILE", o->input, "Input .hexex file (exact seamless map, or the map to check)")
@@ -218,9 +252,16 @@ void register_igm(CLI::App& app, Commands& commands) {
       ->check(CLI::PositiveNumber)
       ->excludes(hexes);
   cmd->add_option("--quantizer", o->quantizer,
-                  "qgp: impose the path constraints of --constraints; rounding: the baseline "
-                  "(default: qgp if --constraints is given, else rounding)")
+                  "qgp: quantize the motorcycle complex (or impose the path constraints of "
+                  "--constraints); rounding: the baseline (default qgp)")
       ->check(CLI::IsMember({"qgp", "rounding"}));
+  cmd->add_option("--range", o->range,
+                  "qgp: arc length range positive (Z>0), nonnegative (Z>=0) or integer (Z, default)")
+      ->check(CLI::IsMember({"positive", "nonnegative", "integer"}));
+  cmd->add_flag("--walls-from-input", o->walls_from_input,
+                "qgp: build the motorcycle complex from the input's walls instead of tracing it");
+  cmd->add_option("--time-limit", o->time_limit, "qgp: seconds for the quantization's IQP solves")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--constraints", o->constraints,
                   "Path-constraint file (format: see README, 'hexquant-path-constraints 1'); its "
                   "scale is used unless --scale/--hexes is given")
