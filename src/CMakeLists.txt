@@ -9,7 +9,7 @@ hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
 hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp generate/polycube.cpp
   generate/refine.cpp DEPS hexquant::param)
 hexquant_add_stage(trace SOURCES trace/refine_mesh.cpp trace/tracer.cpp trace/spawn.cpp
-  trace/blocks.cpp trace/complex.cpp trace/trace.cpp DEPS hexquant::param)
+  trace/blocks.cpp trace/complex.cpp trace/trace.cpp trace/complex_for.cpp DEPS hexquant::mc)
 hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp mc/build_patches.cpp
   mc/build_incidence.cpp mc/build_critical.cpp mc/queries.cpp mc/validate.cpp mc/validate_graph.cpp
   mc/vtk.cpp DEPS hexquant::param)
@@ -25,7 +25,7 @@ hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart
 # The command-line interface: one cmd_<name>.cpp per command.
 set(HEXQUANT_CLI_SOURCES cli/cli.cpp cli/common.cpp cli/cmd_info.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_generate.cpp cli/cmd_refine.cpp)
-list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mc.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mc.cpp cli/complex_source.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_extract.cpp cli/extract_report.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_sanitize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)

@@ -36,6 +36,7 @@ hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.
 hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp
   DEPS hexquant::seamless)
-hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp DEPS hexquant::trace)
+hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp trace/test_complex_for.cpp
+  trace/test_mc_trace_cli.cpp DEPS hexquant::trace hexquant::generate hexquant::quantize hexquant::io)
 hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/test_quantize.cpp
   DEPS hexquant::quantize hexquant::generate)

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
-// hexquant mc FILE: build the motorcycle complex from the walls in the file, validate it, report.
+// hexquant mc FILE: obtain the motorcycle complex (traced, or from the walls in the file), validate
+// it, report.
 #include <algorithm>
 #include <cstdio>
 
 #include "cli/common.h"
+#include "cli/complex_source.h"
 #include "mc/mc.h"
 #include "param/param.h"
+#include "trace/trace.h"
 
 namespace hexquant::cli {
 namespace {
@@ -15,7 +18,7 @@ struct McCliOptions {
   std::string input;
   std::string vtk;
   bool check = false;
-  bool walls_from_input = false;
+  ComplexCliOptions source;
 };
 
 Json counts_json(const MotorcycleComplex& mc) {
@@ -76,6 +79,20 @@ void print_table(const Json& j) {
     return s;
   };
   std::printf("%s\n", j["file"].get<std::string>().c_str());
+  if (j["traced"].get<bool>()) {
+    const Json& t = j["trace"];
+    const Json& sp = j["splits"];
+    row("traced", "yes (input " + j["tets_in"].dump() + " tets, " + t["edge_splits"].dump() +
+                      " edge and " + t["face_splits"].dump() + " face splits)");
+    row("walls", j["walls"].dump() + " faces (boundary included)");
+    row("blocks before reduction", j["blocks_before_reduction"].dump() + " (" +
+                                       t["removed_patches"].dump() + " patches removed)");
+    row("toroidal found / split", sp["toroidal_found"].dump() + " / " + sp["torus_splits"].dump());
+    row("self-adjacent found / split",
+        sp["self_adjacent_found"].dump() + " / " + sp["self_adjacent_splits"].dump());
+  } else {
+    row("traced", "no (walls from the input)");
+  }
   row("tets", j["tets"].dump());
   row("blocks", j["blocks"].dump() + " (" + j["self_adjacent_blocks"].dump() + " self-adjacent)");
   row("patches", j["patches"].dump() + " (" + kinds(j["patch_kinds"]) + ")");
@@ -111,43 +128,44 @@ int run_mc(const McCliOptions& o) {
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   stages["read"] = sw.seconds();
-  // Walls come from the input until a tracer exists; --walls-from-input states it explicitly.
-  if (!pm->has_walls) {
-    return report_error(make_error(ErrorCode::InvalidInput,
-                                   o.input + ": the file has no wall section; `hexquant mc` builds "
-                                             "the complex from the walls stored in the input "
-                                             "(--walls-from-input)"),
-                        o.common);
+  if (o.source.walls_from_input && !pm->has_walls) return report_error(no_walls_error(o.input), o.common);
+  if (!o.source.walls_from_input)
+    log.info("mc: tracing " + o.input + " (" + std::to_string(pm->mesh.n_tets()) + " tets)");
+  auto tc = motorcycle_complex_for(*pm, complex_source(o.source, log));
+  if (!tc) return report_error(tc.error(), o.common);
+  *pm = ParamMesh{};  // the input is no longer needed
+  for (const auto& [name, s] : tc->seconds) {
+    stages[name] = s;
+    if (name == "trace") add_trace_seconds(stages, tc->trace);
   }
+  const MotorcycleComplex& mc = tc->mc;
+  const ParamMesh& mesh = tc->mesh;
   sw.reset();
-  const ParamAnalysis pa = analyze(*pm);
-  stages["analyze"] = sw.seconds();
-  McOptions mo;
-  mo.logger = log;
-  sw.reset();
-  auto mc = build_motorcycle_complex(*pm, pa, mo);
-  if (!mc) return report_error(mc.error(), o.common);
-  for (const auto& [name, s] : mc->timings) stages[std::string("build_") + name] = s;
-  sw.reset();
-  const McValidation v = validate(*mc, *pm, pa);
+  const McValidation v = validate(mc, mesh, tc->analysis);
   stages["validate"] = sw.seconds();
   if (!v.ok())
     log.info("mc: the complex failed validation (" + std::to_string(v.n_failures) + " failures)");
 
+  if (!o.source.write_walls.empty()) {
+    sw.reset();
+    if (auto w = write_walls_file(o.source.write_walls, mesh); !w) return report_error(w.error(), o.common);
+    stages["write_walls"] = sw.seconds();
+  }
   if (!o.vtk.empty()) {
     sw.reset();
-    auto w = write_mc_vtk(o.vtk, *mc, *pm);
+    auto w = write_mc_vtk(o.vtk, mc, mesh);
     if (!w) return report_error(w.error(), o.common);
     stages["vtk"] = sw.seconds();
   }
-  Json j = counts_json(*mc);
+  Json j = counts_json(mc);
   j["file"] = o.input;
-  j["tets"] = pm->mesh.n_tets();
+  add_trace_json(j, *tc);
   j["valid"] = v.ok();
   j["validation_failure_count"] = v.n_failures;
   j["validation_failures"] = v.failures;
   j["stage_seconds"] = stages;
   j["seconds"] = total.seconds();
+  j["peak_memory_mb"] = peak_memory_mb();
   if (o.common.json) {
     print_json(j);
   } else {
@@ -166,18 +184,17 @@ void register_mc(CLI::App& app, Commands& commands) {
   CLI::App* cmd = app.add_subcommand(
       "mc",
       "Build the motorcycle complex (blocks, patches, arcs, nodes, singular links, boundary "
-      "regions) from the wall faces stored in a .hexex file, validate it exactly and report "
-      "counts and timings");
-  cmd->add_option("FILE", o->input, "Input .hexex file with a wall section")
+      "regions): trace its walls from the seamless map (as for quantization: torus and "
+      "self-adjacency splits, reduction keeping singular walls) or take them from the file "
+      "(--walls-from-input), validate it exactly and report counts and timings");
+  cmd->add_option("FILE", o->input, "Input .hexex file (exactly seamless)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--vtk", o->vtk,
                   "Write arcs (cell data 'kind': 0 regular, 1 boundary, 2 singular) and patches "
                   "(3 interior, 4 boundary) as VTK legacy polydata to this file");
   cmd->add_flag("--check", o->check, "Exit with code 1 unless the complex passes the validator");
-  cmd->add_flag("--walls-from-input", o->walls_from_input,
-                "Take the walls from the file's wall section (currently the only source of walls; "
-                "a file without walls is an error)");
+  add_complex_options(cmd, o->source, /*walls_from_input=*/true, /*write_walls=*/true);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_mc(*o); }});
 }

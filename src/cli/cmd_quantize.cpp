@@ -3,9 +3,11 @@
 #include <cstdio>
 
 #include "cli/common.h"
+#include "cli/complex_source.h"
 #include "mc/mc.h"
 #include "param/param.h"
 #include "quantize/quantize.h"
+#include "trace/trace.h"
 
 namespace hexquant::cli {
 namespace {
@@ -13,7 +15,7 @@ namespace {
 struct QuantizeCliOptions {
   CommonOptions common;
   std::string input;
-  bool walls_from_input = false;
+  ComplexCliOptions source;
   double scale = 1.0;
   double hexes = 0;
   std::string range = "integer";
@@ -27,17 +29,23 @@ int run_quantize(const QuantizeCliOptions& o) {
   const Logger log = o.common.logger();
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
-  const ParamAnalysis pa = analyze(*pm);
-  if (!pm->has_walls) {
+  if (o.source.walls_from_input && !pm->has_walls) return report_error(no_walls_error(o.input), o.common);
+  auto tc = motorcycle_complex_for(*pm, complex_source(o.source, log));
+  if (!tc) return report_error(tc.error(), o.common);
+  *pm = ParamMesh{};
+  const MotorcycleComplex& mc = tc->mc;
+  // The quantizer requires a valid complex; stored walls can be wrong, traced ones must not be.
+  if (const McValidation v = validate(mc, tc->mesh, tc->analysis); !v.ok()) {
     return report_error(
-        make_error(ErrorCode::InvalidInput, o.input + ": the file has no wall section; motorcycle "
-                                                      "tracing is needed to build the complex"),
+        make_error(tc->traced ? ErrorCode::StageFailed : ErrorCode::InvalidInput,
+                   o.input + ": the motorcycle complex is not valid (" + std::to_string(v.n_failures) +
+                       " failures, first: " + v.failures.front() + ")"),
         o.common);
   }
-  McOptions mo;
-  mo.logger = log;
-  auto mc = build_motorcycle_complex(*pm, pa, mo);
-  if (!mc) return report_error(mc.error(), o.common);
+  if (!o.source.write_walls.empty()) {
+    if (auto w = write_walls_file(o.source.write_walls, tc->mesh); !w) return report_error(w.error(), o.common);
+  }
+  const double seconds_complex = total.seconds();
   QuantizeOptions qo;
   qo.scale = o.scale;
   qo.target_hexes = o.hexes;
@@ -47,14 +55,17 @@ int run_quantize(const QuantizeCliOptions& o) {
   qo.time_limit = o.time_limit;
   qo.lazy_constraints = !o.no_lazy;
   qo.logger = log;
-  auto q = quantize(*mc, qo);
+  auto q = quantize(mc, qo);
   if (!q) return report_error(q.error(), o.common);
-  const QuantizationCheck check = check_quantization(*mc, q->length);
+  const QuantizationCheck check = check_quantization(mc, q->length);
   for (const auto& v : check.violations) log.info("check: " + v);
   Json j = Json::object();
   j["file"] = o.input;
+  j["traced"] = tc->traced;
+  j["tets"] = tc->mesh.mesh.n_tets();
+  j["blocks"] = mc.n_blocks();
   j["hexes"] = q->hexes;
-  j["arcs"] = mc->n_arcs();
+  j["arcs"] = mc.n_arcs();
   j["zero_arcs"] = q->zero_arcs;
   j["negative_arcs"] = q->negative_arcs;
   j["iterations"] = q->iterations;
@@ -73,11 +84,12 @@ int run_quantize(const QuantizeCliOptions& o) {
   c["separation"] = q->constraints.separation;
   c["topology"] = q->constraints.topology;
   j["constraints"] = c;
+  j["seconds_complex"] = seconds_complex;
   j["seconds_setup"] = q->seconds_setup;
   j["seconds_discovery"] = q->seconds_discovery;
   j["seconds_solve"] = q->seconds_solve;
   j["seconds_quantize"] = q->seconds;
-  j["ms_per_arc"] = 1000.0 * q->seconds / std::max(1, mc->n_arcs());
+  j["ms_per_arc"] = 1000.0 * q->seconds / std::max(1, mc.n_arcs());
   j["seconds"] = total.seconds();
   if (o.common.json) {
     print_json(j);
@@ -94,10 +106,10 @@ void register_quantize(CLI::App& app, Commands& commands) {
   CLI::App* cmd = app.add_subcommand(
       "quantize",
       "Quantize the motorcycle complex: integer arc lengths minimizing (9) subject to "
-      "consistency and validity (paper Sec. 5, Algorithm 1)");
+      "consistency and validity (paper Sec. 5, Algorithm 1). The complex is traced (as in "
+      "`hexquant mc`) unless --walls-from-input is given");
   cmd->add_option("FILE", o->input, "Input .hexex file")->required()->check(CLI::ExistingFile);
-  cmd->add_flag("--walls-from-input", o->walls_from_input,
-                "Build the motorcycle complex from the wall section of the input file");
+  add_complex_options(cmd, o->source, /*walls_from_input=*/true, /*write_walls=*/true);
   cmd->add_option("--scale", o->scale, "Scale s of objective (9): target arc lengths s*|phi(a)|")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--hexes", o->hexes, "Target number of hexes N (s = cbrt(N / volume))")

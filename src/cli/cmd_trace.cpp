@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// hexquant trace FILE: computes the motorcycle complex's walls from a truly seamless map.
-#include <sys/resource.h>
-
+// hexquant trace FILE: the tracing stage alone (walls and their counts, checked by
+// validate_trace); `hexquant mc` traces the same way and also builds and validates the MC.
 #include <cstdio>
 
 #include "cli/common.h"
+#include "cli/complex_source.h"
 #include "param/param.h"
 #include "trace/trace.h"
 
@@ -13,15 +13,9 @@ namespace {
 
 struct TraceCliOptions {
   CommonOptions common;
-  std::string input, write_walls;
-  bool no_reduce = false, keep_singular_walls = false, split_self_adjacent = false;
+  std::string input;
+  ComplexCliOptions source;
 };
-
-double peak_memory_mb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-}
 
 Json counts_json(const ComplexCounts& c) {
   Json j = Json::object();
@@ -40,24 +34,17 @@ int run_trace(const TraceCliOptions& o) {
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   const double read_s = total.seconds();
-  TraceOptions to;
-  to.reduce = !o.no_reduce;
-  to.keep_singular_walls = o.keep_singular_walls;
-  to.split_self_adjacent = o.split_self_adjacent;
-  to.logger = log;
+  const TraceOptions to = trace_options(complex_source(o.source, log));
   log.info("tracing " + o.input + " (" + std::to_string(pm->mesh.n_tets()) + " tets)");
   auto res = trace_motorcycle_complex(*pm, to);
   if (!res) return report_error(res.error(), o.common);
   Stopwatch check_sw;
-  if (auto ok = validate_trace(*pm, *res, !o.split_self_adjacent); !ok) return report_error(ok.error(), o.common);
+  if (auto ok = validate_trace(*pm, *res, !to.split_self_adjacent); !ok) return report_error(ok.error(), o.common);
   const double check_s = check_sw.seconds();
   double write_s = 0;
-  if (!o.write_walls.empty()) {
+  if (!o.source.write_walls.empty()) {
     Stopwatch wsw;
-    HexexFile f = to_hexex(res->mesh);
-    HexexWriteOptions wo;
-    wo.exact = true;
-    if (auto w = write_hexex(o.write_walls, f, wo); !w) return report_error(w.error(), o.common);
+    if (auto w = write_walls_file(o.source.write_walls, res->mesh); !w) return report_error(w.error(), o.common);
     write_s = wsw.seconds();
   }
   const TraceStats& st = res->stats;
@@ -132,17 +119,10 @@ void register_trace(CLI::App& app, Commands& commands) {
   CLI::App* cmd = app.add_subcommand(
       "trace", "Compute the motorcycle complex's walls from a truly seamless map (ignores walls "
                "stored in the file): spawn fronts at singular and concave edges (and features), "
-               "trace them exactly, split toroidal blocks, reduce; every result is checked");
+               "trace them exactly, split toroidal (and self-adjacent) blocks, reduce; the result "
+               "is checked. The tracing stage of `hexquant mc`, with the same defaults");
   cmd->add_option("FILE", o->input, "Input .hexex file (exactly seamless)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--write-walls", o->write_walls,
-                  "Write the refined mesh with its walls in the MC3D-samples format (exact "
-                  "rationals, atomically)");
-  cmd->add_flag("--no-reduce", o->no_reduce, "Keep every traced wall (no reduction)");
-  cmd->add_flag("--keep-singular-walls", o->keep_singular_walls,
-                "During reduction keep walls that touch singular arcs or nodes");
-  cmd->add_flag("--split-self-adjacent", o->split_self_adjacent,
-                "Split blocks that touch themselves by extra walls, and keep the reduction from "
-                "creating such blocks");
+  add_complex_options(cmd, o->source, /*walls_from_input=*/false, /*write_walls=*/true);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_trace(*o); }});
 }

@@ -20,7 +20,6 @@ using trace::Complex;
 using trace::RefineMesh;
 using trace::Snapshot;
 using trace::Tracer;
-using trace::rotate_dir;
 
 Result<bool> check_input(const ParamMesh& pm, const ParamAnalysis& pa) {
   auto bad = [&](const std::string& what, std::vector<int> ids) -> Result<bool> {
@@ -87,7 +86,7 @@ Result<bool> split_block(RefineMesh& rm, Tracer& tracer, const Snapshot& snap, c
         const int t = m.halfface_tet(2 * f + s);
         if (t < 0 || bl.block_of[t] != b) continue;
         const int d = trace::normal_dir(pm, t, m.halfface_local(2 * f + s));
-        if (d >= 0 && (rotate_dir(bl.to_block(t).rotation, d) >> 1) == axis) return true;
+        if (d >= 0 && (trace::rotate_dir(bl.to_block(t).rotation, d) >> 1) == axis) return true;
       }
     }
     return false;

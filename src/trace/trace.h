@@ -12,7 +12,8 @@
 // Produces: a refined ParamMesh with has_walls = true and wall_face / wall_distance set (boundary
 //           faces and feature faces count as walls, as in the MC3D-samples files), the input tet
 //           of every refined tet, and the block of every refined tet. This is exactly the input the
-//           motorcycle-complex builder (src/mc) consumes.
+//           motorcycle-complex builder (src/mc) consumes; motorcycle_complex_for() runs both and
+//           is the one entry every command uses to obtain the MC.
 #pragma once
 
 #include <string>
@@ -20,6 +21,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "mc/mc.h"
 #include "param/param.h"
 
 namespace hexquant {
@@ -87,5 +89,51 @@ Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result,
 /// Counts blocks, patches, arcs and nodes of the walls stored in `pm` (which must have walls),
 /// and how many blocks are toroidal or self-adjacent. Used to compare with stored complexes.
 Result<ComplexCounts> count_complex(const ParamMesh& pm);
+
+// ---------------------------------------------------------------------------------------------
+// The motorcycle complex of an input: traced (default) or from the walls stored in the file.
+
+/// Where the MC comes from. The defaults are the ones QGP3D uses for the paper's pipeline
+/// (mc.md §8.1: traceMC(splitTori, splitSelfAdjacent) then reduceMC(preserveSingularWalls,
+/// avoidSelfAdjacency, preserveFeatures)): trace, split toroidal and self-adjacent blocks,
+/// reduce while keeping the walls at singularities. Feature walls are always preserved by the
+/// reduction, and McOptions::features makes features critical.
+struct ComplexSource {
+  /// Use ParamMesh::wall_face of the input instead of tracing (an input without walls is then
+  /// an InvalidInput error). Default off: trace from scratch, ignoring any stored walls.
+  bool walls_from_input = false;
+  /// TraceOptions::reduce. Default on.
+  bool reduce = true;
+  /// TraceOptions::keep_singular_walls. Default on (QGP3D: preserveSingularWalls = 1).
+  bool keep_singular_walls = true;
+  /// TraceOptions::split_self_adjacent. Default on (QGP3D: splitSelfAdjacent = 1).
+  bool split_self_adjacent = true;
+  /// Run validate_trace() on the trace result before building the MC. Default on.
+  bool check_trace = true;
+  McOptions mc;  // options of build_motorcycle_complex (features on); its logger is replaced
+  Logger logger;  // progress of tracing and of the MC build
+};
+
+/// TraceOptions as a ComplexSource asks for them.
+TraceOptions trace_options(const ComplexSource& source);
+
+/// The MC together with the mesh it lives on.
+struct TracedComplex {
+  ParamMesh mesh;           // the input (walls from input) or the refined traced mesh
+  ParamAnalysis analysis;   // analyze(mesh)
+  MotorcycleComplex mc;     // build_motorcycle_complex(mesh, analysis); not yet validated
+  bool traced = false;
+  TraceStats trace;         // all zero unless traced
+  std::vector<int> input_tet;  // per tet of `mesh`: its input tet (identity if not traced)
+  /// Wall-clock seconds per stage in order: "trace", "trace_check" (if traced), "analyze",
+  /// then the MC build stages prefixed "build_".
+  std::vector<std::pair<std::string, double>> seconds;
+};
+
+/// Obtains the MC of `input` as `source` says: traces (trace_motorcycle_complex, checked by
+/// validate_trace) and builds the MC on the refined mesh, or builds it from the stored walls.
+/// Errors are those of the stages (InvalidInput for an invalid map or missing walls,
+/// StageFailed/CheckFailed if tracing fails). The caller validates the MC (validate()).
+Result<TracedComplex> motorcycle_complex_for(const ParamMesh& input, const ComplexSource& source = {});
 
 }  // namespace hexquant

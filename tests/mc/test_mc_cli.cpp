@@ -22,7 +22,7 @@ TEST(McCli, JsonReportOnTwoCubes) {
   const auto pm = test::make_mesh(test::polycube({{0, 0, 0}, {1, 0, 0}}), test::on_integer_plane);
   const std::string input = write_case(pm, "two_cubes.hexex");
   const std::string vtk = test::temp_dir() + "/two_cubes.vtk";
-  const auto r = test::run_cli({"mc", input, "--json", "--check", "--vtk", vtk});
+  const auto r = test::run_cli({"mc", input, "--json", "--check", "--vtk", vtk, "--walls-from-input"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = r.json();
   for (const char* k : {"nodes", "arcs", "patches", "blocks", "singular_arcs", "singular_links",
@@ -108,11 +108,11 @@ TEST(McCli, InvalidWallsFailTheCheck) {
     }
   }
   const std::string in = write_case(pm, "stray_wall.hexex");
-  const auto r = test::run_cli({"mc", in, "--json", "--check"});
+  const auto r = test::run_cli({"mc", in, "--json", "--check", "--walls-from-input"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(r.json()["valid"], false);
   EXPECT_NE(r.err.find("invalid: "), std::string::npos);
-  EXPECT_EQ(test::run_cli({"mc", in, "--json"}).exit_code, 0);
+  EXPECT_EQ(test::run_cli({"mc", in, "--json", "--walls-from-input"}).exit_code, 0);
 }
 
 TEST(McCli, FilesWithoutWallsAreRefused) {
@@ -128,7 +128,8 @@ TEST(McCli, FilesWithoutWallsAreRefused) {
 TEST(McCli, DatasetCubeMatchesItsKnownComplex) {
   HEXQUANT_REQUIRE_DATA();
   const auto r = test::run_cli(
-      {"mc", test::data_path("mc3d-samples/hex-me/s01c_cube_MC.hexex"), "--json", "--check"});
+      {"mc", test::data_path("mc3d-samples/hex-me/s01c_cube_MC.hexex"), "--json", "--check",
+       "--walls-from-input"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = r.json();
   EXPECT_EQ(j["blocks"], 1);

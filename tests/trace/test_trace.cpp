@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Motorcycle tracing: forced complexes of synthetic inputs (mc.md §9.3 (22)), invariants after
-// tracing, determinism, integer-grid maps without splits, and real datasets traced from scratch.
+// tracing, determinism, integer-grid maps without splits (and a valid MC on them), and real
+// datasets traced from scratch.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -8,6 +9,7 @@
 
 #include "core/predicates.h"
 #include "fixtures.h"
+#include "mc/mc.h"
 #include "support/test_support.h"
 #include "trace/blocks.h"
 #include "trace/refine_mesh.h"
@@ -365,6 +367,14 @@ TEST(TraceData, IntegerGridMapsNeedNoSplits) {
     EXPECT_EQ(r.stats.tets, r.stats.tets_in) << f;
     EXPECT_EQ(r.stats.edge_splits, 0) << f;
     EXPECT_GT(r.stats.before_reduction.blocks, 1) << f;
+    // The traced walls give a complex the MC builder accepts and its validator passes.
+    const ParamAnalysis pa = analyze(r.mesh);
+    auto mc = build_motorcycle_complex(r.mesh, pa);
+    ASSERT_TRUE(mc.ok()) << f << ": " << mc.error().message;
+    const McValidation v = validate(*mc, r.mesh, pa);
+    EXPECT_TRUE(v.ok()) << f << ": " << (v.failures.empty() ? "" : v.failures[0]);
+    EXPECT_EQ(mc->n_blocks(), r.stats.before_reduction.blocks) << f;
+    EXPECT_EQ(euler_characteristic(*mc), euler_characteristic(r.mesh.mesh)) << f;
     if (std::string(f) == "fancy_ring_q") {
       // A ring without interior singularities: its blocks wrap around the hole (toroidal), and
       // one cut per torus makes every block a cuboid.
