@@ -45,7 +45,7 @@ int run_extract(const ExtractCliOptions& o) {
   if (!ex) return report_error(ex.error(), o.common);
   stage["extract"] = sw.seconds();
   sw.reset();
-  if (!ex->stats.igm.ok()) log.info("warning: --force: " + ex->stats.igm.first_problem);
+  if (!ex->stats.igm.grid_ok()) log.info("warning: --force: " + ex->stats.igm.grid_reason);
 
   const MapReference ref = map_reference(*pm, pa);
   CheckOptions co;

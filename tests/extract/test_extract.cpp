@@ -271,7 +271,7 @@ TEST(Extract, RandomDefectsNeverBreakIt) {
       for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(p[c]));
     const HexMeshReport rep = check_hex_mesh(r->mesh, map_reference(*pm, pa));
     EXPECT_TRUE(rep.find("hex_cells")->pass || r->mesh.hexes.empty());
-    if (pa.inverted_tets == 0 && pa.degenerate_tets == 0 && check_integer_grid_map(*pm, pa).ok()) {
+    if (pa.inverted_tets == 0 && pa.degenerate_tets == 0 && check_integer_grid_map(*pm, pa).grid_ok()) {
       EXPECT_TRUE(rep.valid_mesh) << "trial " << trial;
     }
   }
@@ -283,7 +283,7 @@ TEST(IgmCheck, AcceptsIntegerGridMaps) {
   for (const ParamMesh& pm : {test::kuhn_box(2, 2, 1), test::prism(5, 1, 1),
                               test::rechart(test::cube5(2), 3)}) {
     const IgmCheck c = check_integer_grid_map(pm, analyze(pm));
-    EXPECT_TRUE(c.ok()) << c.first_problem;
+    EXPECT_TRUE(c.grid_ok()) << c.grid_reason;
   }
 }
 
@@ -296,9 +296,9 @@ TEST(IgmCheck, RejectsNonIntegerTranslation) {
   ASSERT_TRUE(pm.ok());
   const ParamAnalysis pa = analyze(*pm);
   const IgmCheck c = check_integer_grid_map(*pm, pa);
-  EXPECT_FALSE(c.ok());
-  EXPECT_EQ(c.non_integer_translations, 4);
-  EXPECT_NE(c.first_problem.find("not integral"), std::string::npos) << c.first_problem;
+  EXPECT_FALSE(c.grid_ok());
+  EXPECT_EQ(c.non_integer_transitions, 4);
+  EXPECT_NE(c.grid_reason.find("fractional translation"), std::string::npos) << c.grid_reason;
   auto r = extract_hex_mesh(*pm, pa);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::InvalidInput);
@@ -320,16 +320,16 @@ TEST(IgmCheck, RejectsOffGridBoundaryAndSingularity) {
     auto scaled = make_param_mesh(pm.mesh.positions(), pm.mesh.tets(), chart);
     ASSERT_TRUE(scaled.ok());
     const IgmCheck c = check_integer_grid_map(*scaled, analyze(*scaled));
-    EXPECT_FALSE(c.ok());
-    EXPECT_GT(c.off_grid_boundary_faces, 0);
+    EXPECT_FALSE(c.grid_ok());
+    EXPECT_GT(c.non_integer_boundary_faces, 0);
   }
   {
     const ParamMesh pm = test::shifted_prism(3, 1, 1, Rational(1, 2), Rational(1, 2));
     const ParamAnalysis pa = analyze(pm);
     const IgmCheck c = check_integer_grid_map(pm, pa);
-    EXPECT_EQ(c.non_integer_translations, 0);
-    EXPECT_GT(c.off_grid_singular_edges, 0);
-    EXPECT_FALSE(c.ok());
+    EXPECT_EQ(c.non_integer_transitions, 0);
+    EXPECT_GT(c.non_integer_singular_edges, 0);
+    EXPECT_FALSE(c.grid_ok());
   }
 }
 
