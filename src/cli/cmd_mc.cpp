@@ -145,8 +145,11 @@ int run_mc(const McCliOptions& o) {
   stages["validate"] = sw.seconds();
   if (!v.ok())
     log.info("mc: the complex failed validation (" + std::to_string(v.n_failures) + " failures)");
+  // Stored walls may be wrong (a finding about the input); traced walls must give a valid
+  // complex, so an invalid traced one is a stage failure and is not written.
+  const bool stage_failed = tc->traced && !v.ok();
 
-  if (!o.source.write_walls.empty()) {
+  if (!o.source.write_walls.empty() && !stage_failed) {
     sw.reset();
     if (auto w = write_walls_file(o.source.write_walls, mesh); !w) return report_error(w.error(), o.common);
     stages["write_walls"] = sw.seconds();
@@ -174,6 +177,7 @@ int run_mc(const McCliOptions& o) {
   if (!v.ok()) {
     for (const auto& f : v.failures) std::fprintf(stderr, "invalid: %s\n", f.c_str());
   }
+  if (stage_failed) return kStageFailed;
   return (o.check && !v.ok()) ? kCheckFailed : kOk;
 }
 
@@ -193,7 +197,7 @@ void register_mc(CLI::App& app, Commands& commands) {
   cmd->add_option("--vtk", o->vtk,
                   "Write arcs (cell data 'kind': 0 regular, 1 boundary, 2 singular) and patches "
                   "(3 interior, 4 boundary) as VTK legacy polydata to this file");
-  cmd->add_flag("--check", o->check, "Exit with code 1 unless the complex passes the validator");
+  cmd->add_flag("--check", o->check, "Exit with code 1 unless the complex passes the validator (a traced complex that fails it always exits with 5)");
   add_complex_options(cmd, o->source, /*walls_from_input=*/true, /*write_walls=*/true);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_mc(*o); }});

@@ -185,8 +185,10 @@ std::string test_name(const std::string& path) {
 
 class ComplexForSample : public ::testing::TestWithParam<std::string> {};
 
-// Every dataset file traced from scratch (its stored walls ignored): the quantizer's complex is
-// valid. The fully reduced traced complex never has more blocks than the stored walls (checked
+// Every dataset file traced from scratch (its stored walls ignored): the trace invariants hold
+// (validate_trace inside motorcycle_complex_for: exact volume conservation, walls on iso-planes,
+// no wall through a singular edge, cuboid blocks) and the quantizer's complex passes the MC
+// validator. The fully reduced traced complex never has more blocks than the stored walls (checked
 // on all 38 files; with singular walls kept, 8 files have more blocks than stored, see
 // bench_trace); only its block count is used, so the MC is not built for it.
 TEST_P(ComplexForSample, TracedFromScratchIsValid) {

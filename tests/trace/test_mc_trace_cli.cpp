@@ -3,6 +3,8 @@
 // and --write-walls round trips through --walls-from-input.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "generate/generate.h"
 #include "io/hexex.h"
 #include "support/test_support.h"
@@ -129,6 +131,31 @@ TEST(McTraceCli, QuantizeWithStoredWalls) {
   EXPECT_EQ(j["traced"], false);
   EXPECT_EQ(j["tets"], 1279);  // the input mesh itself (inventory.csv)
   EXPECT_EQ(j["valid"], true);
+}
+
+TEST(McTraceCli, ErrorPaths) {
+  HEXQUANT_REQUIRE_DATA();
+  const std::string bad = test::data_path("mc3d-tests/minimal_invalid_charts.hexex");
+  for (const char* cmd : {"mc", "quantize", "trace"}) {
+    // Tracing refuses an inverted map (exit 3, naming the tets), and so does every command.
+    const auto r = test::run_cli({cmd, bad, "--json"});
+    EXPECT_EQ(r.exit_code, 3) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("inverted"), std::string::npos) << cmd << ": " << r.err;
+    EXPECT_EQ(r.json()["ok"], false) << cmd;  // one JSON object with the error
+    // A truncated file is malformed input (exit 2) with the offending line.
+    const auto m = test::run_cli({cmd, test::data_path("mc3d-tests/minimal_missing_tets.hexex")});
+    EXPECT_EQ(m.exit_code, 2) << cmd << ": " << m.err;
+    EXPECT_NE(m.err.find("minimal_missing_tets.hexex:15:"), std::string::npos) << cmd << ": " << m.err;
+  }
+  // --write-walls into a missing directory is an I/O error (exit 6) and writes nothing.
+  const std::string in = write_l_polycube();
+  const std::string out = test::temp_dir() + "/no_such_dir/walls.hexex";
+  const auto w = test::run_cli({"mc", in, "--write-walls", out});
+  EXPECT_EQ(w.exit_code, 6) << w.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // --write-walls needs a file name; a missing FILE is a usage error too.
+  EXPECT_EQ(test::run_cli({"quantize", in, "--write-walls"}).exit_code, 64);
+  EXPECT_EQ(test::run_cli({"mc"}).exit_code, 64);
 }
 
 }  // namespace
