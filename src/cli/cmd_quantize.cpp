@@ -4,6 +4,7 @@
 
 #include "cli/common.h"
 #include "cli/complex_source.h"
+#include "igm/igm.h"
 #include "mc/mc.h"
 #include "param/param.h"
 #include "quantize/quantize.h"
@@ -59,8 +60,27 @@ int run_quantize(const QuantizeCliOptions& o) {
   if (!q) return report_error(q.error(), o.common);
   const QuantizationCheck check = check_quantization(mc, q->length);
   for (const auto& v : check.violations) log.info("check: " + v);
+  int path_constraints = -1;
+  if (!o.constraints.empty()) {
+    if (!check.valid) {
+      return report_error(make_error(ErrorCode::CheckFailed,
+                                     o.input + ": the quantization is not valid (" +
+                                         (check.violations.empty() ? std::string("inconsistent")
+                                                                   : check.violations.front()) +
+                                         "); no path constraints written"),
+                          o.common);
+    }
+    auto pcs = extract_path_constraints(mc, tc->mesh, tc->analysis, *q);
+    if (!pcs) return report_error(pcs.error(), o.common);
+    if (auto w = write_path_constraints(o.constraints, *pcs); !w)
+      return report_error(w.error(), o.common);
+    path_constraints = static_cast<int>(pcs->constraints.size());
+    if (tc->traced && o.source.write_walls.empty())
+      log.info("note: the path constraints refer to the traced mesh; write it with --write-walls");
+  }
   Json j = Json::object();
   j["file"] = o.input;
+  j["path_constraints"] = path_constraints;
   j["traced"] = tc->traced;
   j["tets"] = tc->mesh.mesh.n_tets();
   j["blocks"] = mc.n_blocks();
@@ -119,6 +139,10 @@ void register_quantize(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"positive", "nonnegative", "integer"}));
   cmd->add_option("--time-limit", o->time_limit, "Seconds for all IQP solves")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--constraints", o->constraints,
+                  "Write the path constraints (Sec. 6.1) of a valid quantization to this file, "
+                  "for `hexquant igm --constraints`; they refer to the mesh the complex was built "
+                  "on: the input with --walls-from-input, else the traced mesh (--write-walls)");
   cmd->add_flag("--no-lazy-constraints", o->no_lazy,
                 "Ablation: only consistency (7), non-negative blocks (8) and link non-collapse "
                 "(10), no separation or topology constraints (the result may be invalid; the "

@@ -41,36 +41,12 @@ class StageClock {
   Stopwatch sw_;
 };
 
-/// The mesh the complex lives on, the complex, and the analysis of that mesh.
-struct Complex {
-  ParamMesh mesh;
-  ParamAnalysis analysis;
-  MotorcycleComplex mc;
-};
-
-Result<Complex> obtain_complex(const ParamMesh& input, const ParamAnalysis& input_analysis,
-                               const PipelineOptions& o) {
-  Complex c;
-  if (o.walls_from_input) {
-    if (!input.has_walls) {
-      return make_error(ErrorCode::InvalidInput,
-                        input.source + ": --walls-from-input: the file has no wall section");
-    }
-    c.mesh = input;
-    c.analysis = input_analysis;
-  } else {
-    TraceOptions to;
-    to.keep_singular_walls = true;  // QGP3D's reduction (mc.md §8.1)
-    to.split_self_adjacent = true;
-    auto traced = trace_motorcycle_complex(input, to);
-    if (!traced) return traced.error();
-    if (auto ok = validate_trace(input, *traced, false); !ok) return ok.error();
-    c.mesh = std::move(traced->mesh);
-    c.analysis = analyze(c.mesh);
-  }
-  auto mc = build_motorcycle_complex(c.mesh, c.analysis);
-  if (!mc) return mc.error();
-  c.mc = std::move(mc).value();
+Result<TracedComplex> obtain_complex(const ParamMesh& input, const PipelineOptions& o) {
+  ComplexSource source;  // QGP3D's defaults (mc.md §8.1)
+  source.walls_from_input = o.walls_from_input;
+  source.logger = o.logger;
+  auto c = motorcycle_complex_for(input, source);
+  if (!c) return c.error();
   return c;
 }
 
@@ -161,7 +137,7 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
     if (!igm) return igm.error();
     r.igm = std::move(igm).value();
   } else {
-    auto c = obtain_complex(input, pa, o);
+    auto c = obtain_complex(input, o);
     if (!c) return c.error();
     r.tets = c->mesh.mesh.n_tets();
     r.blocks = c->mc.n_blocks();
