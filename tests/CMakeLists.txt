@@ -36,8 +36,11 @@ hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.
 hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp seamless/test_cli_auto_sanitize.cpp
   seamless/test_auto_sanitize_datasets.cpp DEPS hexquant::seamless hexquant::generate)
-hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp DEPS hexquant::trace)
+hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp trace/test_complex_for.cpp
+  trace/test_mc_trace_cli.cpp DEPS hexquant::trace hexquant::generate hexquant::quantize hexquant::io)
 hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/test_quantize.cpp
   DEPS hexquant::quantize hexquant::generate)
 hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/test_elimination.cpp
   igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp DEPS hexquant::igm)
+hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
+  pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)

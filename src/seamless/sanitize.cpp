@@ -50,6 +50,7 @@ Error flipped_error(const char* whose, const SeamlessCheck& c, ErrorCode code) {
                     " degenerate tets in parameter space";
   if (!c.inverted_tets.empty()) msg += "; flipped: tet " + id_list(c.inverted_tets);
   if (!c.degenerate_tets.empty()) msg += "; degenerate: tet " + id_list(c.degenerate_tets);
+  if (code == ErrorCode::InvalidInput) msg += " (inverted or degenerate charts are never repaired)";
   return failure(msg, std::move(bad), code);
 }
 
