@@ -18,7 +18,7 @@ hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamles
 hexquant_add_stage(igm
   SOURCES igm/igm.cpp igm/cut_mesh.cpp igm/elimination.cpp igm/system.cpp igm/numeric.cpp
     igm/barrier.cpp igm/check.cpp igm/constraints.cpp
-  DEPS hexquant::param Eigen3::Eigen hexquant_cholmod)
+  DEPS hexquant::param Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
   DEPS hexquant::igm)

@@ -176,12 +176,27 @@ BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<
             Vec9 gj;
             Mat9 hj;
             derivatives(jacobian(data, t, x), eps, gj, hj);
-            Eigen::Matrix<double, 9, 12> b = Eigen::Matrix<double, 9, 12>::Zero();
+            // g = B^T gj, h = B^T hj B with B(3k+l, 3i+k) = D(i, l), D = data.jac[t] (4x3):
+            // per coordinate pair (k, k') the 4x4 block D H_kk' D^T (a third of the dense cost).
+            const auto& d = data.jac[t];
+            const double wt = weight[t];
             for (int i = 0; i < 4; ++i)
               for (int k = 0; k < 3; ++k)
-                for (int l = 0; l < 3; ++l) b(3 * k + l, 3 * i + k) = data.jac[t][3 * i + l];
-            g = weight[t] * (b.transpose() * gj);
-            h = weight[t] * (b.transpose() * hj * b);
+                g(3 * i + k) = wt * (d[3 * i] * gj(3 * k) + d[3 * i + 1] * gj(3 * k + 1) +
+                                     d[3 * i + 2] * gj(3 * k + 2));
+            for (int k = 0; k < 3; ++k)
+              for (int kk = 0; kk < 3; ++kk) {
+                double tm[4][3];
+                for (int i = 0; i < 4; ++i)
+                  for (int l2 = 0; l2 < 3; ++l2)
+                    tm[i][l2] = d[3 * i] * hj(3 * k, 3 * kk + l2) +
+                                d[3 * i + 1] * hj(3 * k + 1, 3 * kk + l2) +
+                                d[3 * i + 2] * hj(3 * k + 2, 3 * kk + l2);
+                for (int i = 0; i < 4; ++i)
+                  for (int j = 0; j < 4; ++j)
+                    h(3 * i + k, 3 * j + kk) =
+                        wt * (tm[i][0] * d[3 * j] + tm[i][1] * d[3 * j + 1] + tm[i][2] * d[3 * j + 2]);
+              }
           },
           0.0);
       SpMat& h = assembler.matrix();

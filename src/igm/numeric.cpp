@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "igm/numeric.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
@@ -192,25 +195,44 @@ void ReducedAssembler::assemble(const Local& local, double shift) {
   double* val = h_.valuePtr();
   std::fill(val, val + h_.nonZeros(), 0.0);
   g_.setZero();
-  Eigen::Matrix<double, 12, 12> h;
-  Eigen::Matrix<double, 12, 1> g;
+  // The local matrices (the costly part: barrier derivatives) are computed in parallel per chunk
+  // of tets; the scatter stays serial and in tet order, so the sums are bit-identical to a serial
+  // assembly whatever the thread count.
+  constexpr int kChunk = 2048;
+  std::vector<Eigen::Matrix<double, 12, 12>> hs(kChunk);
+  std::vector<Eigen::Matrix<double, 12, 1>> gs(kChunk);
+  std::vector<char> active(kChunk);
   std::size_t s = 0;
-  for (int t = 0; t < data_.n_tets(); ++t) {
-    if (data_.volume[t] == 0 && same_coordinate_only_) continue;
-    h.setZero();
-    g.setZero();
-    local(t, h, g);
-    const auto& var = data_.var[t];
-    for (int a = 0; a < 12; ++a) {
-      for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p)
-        g_[map_.index(p)] += map_.coef(p) * g[a];
-      for (int b = 0; b < 12; ++b) {
-        if (same_coordinate_only_ && a % 3 != b % 3) continue;
-        const double hab = h(a, b);
-        for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p) {
-          const double cp = map_.coef(p) * hab;
-          for (std::size_t q = map_.begin(var[b]); q < map_.end(var[b]); ++q)
-            val[slot_[s++]] += cp * map_.coef(q);
+  const int nt = data_.n_tets();
+  for (int t0 = 0; t0 < nt; t0 += kChunk) {
+    const int t1 = std::min(nt, t0 + kChunk);
+    tbb::parallel_for(tbb::blocked_range<int>(t0, t1, 64), [&](const tbb::blocked_range<int>& r) {
+      for (int t = r.begin(); t < r.end(); ++t) {
+        const int i = t - t0;
+        active[i] = !(data_.volume[t] == 0 && same_coordinate_only_);
+        if (!active[i]) continue;
+        hs[i].setZero();
+        gs[i].setZero();
+        local(t, hs[i], gs[i]);
+      }
+    });
+    for (int t = t0; t < t1; ++t) {
+      const int i = t - t0;
+      if (!active[i]) continue;
+      const auto& h = hs[i];
+      const auto& g = gs[i];
+      const auto& var = data_.var[t];
+      for (int a = 0; a < 12; ++a) {
+        for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p)
+          g_[map_.index(p)] += map_.coef(p) * g[a];
+        for (int b = 0; b < 12; ++b) {
+          if (same_coordinate_only_ && a % 3 != b % 3) continue;
+          const double hab = h(a, b);
+          for (std::size_t p = map_.begin(var[a]); p < map_.end(var[a]); ++p) {
+            const double cp = map_.coef(p) * hab;
+            for (std::size_t q = map_.begin(var[b]); q < map_.end(var[b]); ++q)
+              val[slot_[s++]] += cp * map_.coef(q);
+          }
         }
       }
     }

@@ -95,8 +95,11 @@ TEST(IgmCli, QuantizedFromAConstraintFile) {
 TEST(IgmCli, UsageAndInputErrors) {
   const std::string dir = test::temp_dir();
   const std::string box = write_box(dir);
-  EXPECT_EQ(run_cli({"igm", box, "--quantizer", "qgp"}).exit_code, 64);
-  EXPECT_EQ(run_cli({"igm", box}).exit_code, 64);  // rounding needs a resolution
+  // Without --constraints, qgp quantizes in-process (scale 1 by default).
+  const auto q = run_cli({"igm", box, "--json", "-q"});
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_TRUE(q.json()["valid_igm"].get<bool>());
+  EXPECT_EQ(q.json()["hexes"], q.json()["quantization"]["quantized_hexes"]);
   EXPECT_EQ(run_cli({"igm", box, "--hexes", "10", "--scale", "2"}).exit_code, 64);
   const std::string bad = dir + "/bad.constraints";
   ASSERT_TRUE(
@@ -106,6 +109,7 @@ TEST(IgmCli, UsageAndInputErrors) {
   EXPECT_NE(r.err.find("bad.constraints:4:"), std::string::npos) << r.err;
   const auto json = run_cli({"igm", box, "--quantizer", "qgp", "--constraints", bad, "--json"});
   EXPECT_FALSE(json.json()["ok"].get<bool>());
+  EXPECT_EQ(run_cli({"igm", box, "--quantizer", "rounding", "--constraints", bad}).exit_code, 64);
 }
 
 TEST(IgmCli, RejectsAMapThatIsNotExactlySeamless) {
@@ -114,15 +118,18 @@ TEST(IgmCli, RejectsAMapThatIsNotExactlySeamless) {
   pm.chart[0][0] += Rational(1, 1000);  // breaks the transitions of tet 0's faces
   const std::string path = dir + "/broken.hexex";
   ASSERT_TRUE(write_hexex(path, to_hexex(pm)).ok());
-  const auto r = run_cli({"igm", path, "--hexes", "10", "-q"});
+  const auto r = run_cli({"igm", path, "--hexes", "10", "--quantizer", "rounding", "-q"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("not exactly seamless"), std::string::npos) << r.err;
+  // The quantizing path sanitizes first (a 1e-3 perturbation snaps back).
+  const auto q = run_cli({"igm", path, "--hexes", "10", "--json", "-q"});
+  EXPECT_EQ(q.exit_code, 0) << q.err;
 }
 
 // The decimal frame-field map hand.hexex reads as an exactly seamless map: the baseline runs on it.
 TEST(IgmCli, RoundingOnTheDecimalHandMap) {
   HEXQUANT_REQUIRE_DATA();
-  const auto r = run_cli({"igm", test::data_path("mc3d-tests/hand.hexex"), "--hexes", "1000",
+  const auto r = run_cli({"igm", test::data_path("mc3d-tests/hand.hexex"), "--hexes", "1000", "--quantizer", "rounding",
                           "--stiffening", "3", "--json", "-q"});
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
   const auto j = r.json();
