@@ -88,6 +88,17 @@ int run_mesh(const MeshCliOptions& o) {
   j["tets"] = r->tets;
   j["sanitized"] = r->sanitized;
   j["sanitize_max_displacement"] = r->sanitize_max_displacement;
+  {
+    Json sz = Json::object();  // the same object as the other commands report
+    sz["ran"] = r->sanitized;
+    sz["skipped"] = o.no_sanitize;
+    sz["max_displacement"] = r->sanitize_max_displacement;
+    double secs = 0;
+    for (const auto& st : r->stages)
+      if (st.name == "sanitize") secs = st.seconds;
+    sz["seconds"] = secs;
+    j["sanitize"] = sz;
+  }
   if (r->quantizer == Quantizer::Qgp) {
     Json c = Json::object();
     c["blocks"] = r->blocks;

@@ -99,5 +99,23 @@ TEST(MeshCli, DevFileFromStoredWalls) {
   EXPECT_EQ(j["quantization"]["zero_arcs"].get<int>(), 0);  // Z>0: no arc collapses
 }
 
+// The integer-grid map written with --igm (doubles, written as exact decimals) reads back as a
+// valid integer-grid map that the stand-alone extraction turns into the same mesh.
+TEST(MeshCli, WrittenIntegerGridMapRoundTripsThroughExtract) {
+  HEXQUANT_REQUIRE_DATA();
+  const std::string dir = test::temp_dir();
+  const auto r = run_cli({"mesh",
+                          test::data_path("mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex"),
+                          "-o", dir + "/f.mesh", "--igm", dir + "/f_igm.hexex", "--hexes", "500",
+                          "--walls-from-input", "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto x = run_cli({"extract", dir + "/f_igm.hexex", "-o", dir + "/g.mesh", "--json", "-q"});
+  ASSERT_EQ(x.exit_code, 0) << x.err;
+  EXPECT_EQ(x.json()["hexes"], r.json()["hexes"]);
+  EXPECT_TRUE(x.json()["valid_mesh"].get<bool>());
+  const auto c = run_cli({"igm", dir + "/f_igm.hexex", "--check", "--json", "-q"});
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+}
+
 }  // namespace
 }  // namespace hexquant
