@@ -20,7 +20,7 @@ struct MeshCliOptions {
 };
 
 ArcRange parse_range(const std::string& r) {
-  return r == "positive" ? ArcRange::Positive
+  return r == "positive"      ? ArcRange::Positive
          : r == "nonnegative" ? ArcRange::NonNegative
                               : ArcRange::Integer;
 }

@@ -9,7 +9,9 @@
 
 namespace hexquant {
 
-const char* to_string(Quantizer q) { return q == Quantizer::Qgp ? "qgp" : "rounding"; }
+const char* to_string(Quantizer q) {
+  return q == Quantizer::Qgp ? "qgp" : "rounding";
+}
 
 std::int64_t PipelineResult::quantized_hexes() const {
   if (quantization) return quantization->hexes;

@@ -33,7 +33,8 @@ TEST(MeshCli, BoxReportHasTheDocumentedKeys) {
   EXPECT_EQ(j["quantized_hexes"].get<int>(), 12);
   EXPECT_TRUE(j["valid_mesh"].get<bool>());
   EXPECT_EQ(j["negative_jacobian_hexes"].get<int>(), 0);
-  for (const char* s : {"read", "complex", "quantize", "path_constraints", "igm", "extract", "check"})
+  for (const char* s :
+       {"read", "complex", "quantize", "path_constraints", "igm", "extract", "check"})
     EXPECT_TRUE(j["stage_seconds"].contains(s)) << s;
   // Progress goes to stderr, one line per stage.
   EXPECT_NE(r.err.find("quantize:"), std::string::npos);
@@ -50,8 +51,8 @@ TEST(MeshCli, BoxReportHasTheDocumentedKeys) {
 TEST(MeshCli, RoundingBaselineAndOtherFormats) {
   const std::string dir = test::temp_dir();
   const std::string in = generated_box(dir);
-  const auto r = run_cli({"mesh", in, "-o", dir + "/box.vtk", "--quantizer", "rounding",
-                          "--scale", "2", "--json", "-q"});
+  const auto r = run_cli({"mesh", in, "-o", dir + "/box.vtk", "--quantizer", "rounding", "--scale",
+                          "2", "--json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.json()["hexes"].get<int>(), 96);  // 6 x 4 x 4 at scale 2
   EXPECT_EQ(r.json()["quantizer"].get<std::string>(), "rounding");
@@ -78,8 +79,8 @@ TEST(MeshCli, ErrorsAreClearAndNothingIsWritten) {
 TEST(MeshCli, MalformedInputNamesFileAndLine) {
   HEXQUANT_REQUIRE_DATA();
   const std::string dir = test::temp_dir();
-  const auto r = run_cli({"mesh", test::data_path("mc3d-tests/minimal_missing_uvw.hexex"), "-o",
-                          dir + "/m.mesh"});
+  const auto r = run_cli(
+      {"mesh", test::data_path("mc3d-tests/minimal_missing_uvw.hexex"), "-o", dir + "/m.mesh"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("minimal_missing_uvw.hexex:"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/m.mesh"));
@@ -88,8 +89,8 @@ TEST(MeshCli, MalformedInputNamesFileAndLine) {
 TEST(MeshCli, DevFileFromStoredWalls) {
   HEXQUANT_REQUIRE_DATA();
   const std::string dir = test::temp_dir();
-  const auto r = run_cli({"mesh", test::data_path("mc3d-samples/hex-me/s02c_prism_MC.hexex"),
-                          "-o", dir + "/p.ovm", "--hexes", "500", "--range", "positive",
+  const auto r = run_cli({"mesh", test::data_path("mc3d-samples/hex-me/s02c_prism_MC.hexex"), "-o",
+                          dir + "/p.ovm", "--hexes", "500", "--range", "positive",
                           "--walls-from-input", "--json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = r.json();
@@ -104,10 +105,10 @@ TEST(MeshCli, DevFileFromStoredWalls) {
 TEST(MeshCli, WrittenIntegerGridMapRoundTripsThroughExtract) {
   HEXQUANT_REQUIRE_DATA();
   const std::string dir = test::temp_dir();
-  const auto r = run_cli({"mesh",
-                          test::data_path("mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex"),
-                          "-o", dir + "/f.mesh", "--igm", dir + "/f_igm.hexex", "--hexes", "500",
-                          "--walls-from-input", "--json", "-q"});
+  const auto r = run_cli(
+      {"mesh", test::data_path("mc3d-samples/singularity-constrained-fields/fanpart_MC.hexex"),
+       "-o", dir + "/f.mesh", "--igm", dir + "/f_igm.hexex", "--hexes", "500", "--walls-from-input",
+       "--json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto x = run_cli({"extract", dir + "/f_igm.hexex", "-o", dir + "/g.mesh", "--json", "-q"});
   ASSERT_EQ(x.exit_code, 0) << x.err;

@@ -60,7 +60,8 @@ TEST(Pipeline, PrismGivesOneSingularLineOfItsValence) {
     std::int64_t interior = 0;
     for (const auto& [key, n] : sing) {
       if (key.first) continue;  // boundary edges
-      EXPECT_EQ(key.second, k) << "prism-" << k << ": interior edge with " << key.second << " hexes";
+      EXPECT_EQ(key.second, k) << "prism-" << k << ": interior edge with " << key.second
+                               << " hexes";
       interior += n;
     }
     EXPECT_GT(interior, 0) << "prism-" << k;
