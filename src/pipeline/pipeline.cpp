@@ -185,6 +185,10 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
     clock.done("path_constraints", count_line("constraints", r.path_constraints));
 
     IgmOptions io;
+    // Energy target s' J_in with s' = cbrt(quantized hexes / V): the scale the quantized lengths
+    // actually realize. At coarse targets the quantization rounds lengths up (l >= 1 on links),
+    // and aiming the map at the requested s instead would fight the constraints.
+    io.scale = scale_for_hex_count(static_cast<double>(r.quantization->hexes), volume.get_d());
     io.injectivity = o.injectivity;
     io.logger = o.logger;
     auto igm = compute_integer_grid_map(c->mesh, c->analysis, *pcs, io);
