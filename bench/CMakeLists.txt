@@ -31,3 +31,8 @@ target_compile_definitions(bench_quantize PRIVATE HEXQUANT_DATA_DIR="${PROJECT_S
 add_executable(bench_igm bench_igm.cpp)
 target_link_libraries(bench_igm PRIVATE hexquant::igm hexquant_flags)
 target_compile_definitions(bench_igm PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# bench_pipeline: the whole method, qgp vs rounding per file at one N, and --coarsest (Table 2).
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_link_libraries(bench_pipeline PRIVATE hexquant::pipeline nlohmann_json::nlohmann_json
+  hexquant_flags)
+target_compile_definitions(bench_pipeline PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
