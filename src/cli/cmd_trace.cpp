@@ -18,16 +18,6 @@ struct TraceCliOptions {
   bool no_sanitize = false;
 };
 
-Json counts_json(const ComplexCounts& c) {
-  Json j = Json::object();
-  j["blocks"] = c.blocks;
-  j["patches"] = c.patches;
-  j["arcs"] = c.arcs;
-  j["nodes"] = c.nodes;
-  j["toroidal_blocks"] = c.toroidal_blocks;
-  j["self_adjacent_blocks"] = c.self_adjacent_blocks;
-  return j;
-}
 
 int run_trace(const TraceCliOptions& o) {
   Stopwatch total;

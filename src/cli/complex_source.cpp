@@ -5,6 +5,17 @@
 
 namespace hexquant::cli {
 
+Json counts_json(const ComplexCounts& c) {
+  Json j = Json::object();
+  j["blocks"] = c.blocks;
+  j["patches"] = c.patches;
+  j["arcs"] = c.arcs;
+  j["nodes"] = c.nodes;
+  j["toroidal_blocks"] = c.toroidal_blocks;
+  j["self_adjacent_blocks"] = c.self_adjacent_blocks;
+  return j;
+}
+
 void add_complex_options(CLI::App* cmd, ComplexCliOptions& o, bool walls_from_input, bool write_walls) {
   if (walls_from_input) {
     cmd->add_flag("--walls-from-input", o.walls_from_input,
@@ -50,16 +61,6 @@ Result<bool> write_walls_file(const std::string& path, const ParamMesh& pm) {
 
 namespace {
 
-Json counts_json(const ComplexCounts& c) {
-  Json j = Json::object();
-  j["blocks"] = c.blocks;
-  j["patches"] = c.patches;
-  j["arcs"] = c.arcs;
-  j["nodes"] = c.nodes;
-  j["toroidal_blocks"] = c.toroidal_blocks;
-  j["self_adjacent_blocks"] = c.self_adjacent_blocks;
-  return j;
-}
 
 }  // namespace
 

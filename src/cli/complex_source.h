@@ -36,6 +36,9 @@ void add_trace_json(Json& j, const TracedComplex& c);
 /// Per-stage trace seconds ("trace_spawn", ...) merged into `stages`.
 void add_trace_seconds(Json& stages, const TraceStats& st);
 
+/// Block / patch / arc / node counts of a wall configuration as JSON.
+Json counts_json(const ComplexCounts& c);
+
 /// Peak resident set of this process in MB.
 double peak_memory_mb();
 

@@ -38,19 +38,6 @@ Chi chi(double d, double eps) {
   return c;
 }
 
-Eigen::Matrix3d jacobian(const TetData& data, int t, const std::vector<double>& x) {
-  // J = sum_{i>=1} (X_i - X_0) b_i^T (b_0 = -sum b_i): differences first, because slivers of the
-  // seamless map have huge b_i and absolute coordinates would cancel catastrophically.
-  Eigen::Matrix3d j = Eigen::Matrix3d::Zero();
-  const auto& var = data.var[t];
-  const auto& b = data.jac[t];
-  for (int i = 1; i < 4; ++i)
-    for (int k = 0; k < 3; ++k) {
-      const double d = x[var[3 * i + k]] - x[var[k]];
-      for (int l = 0; l < 3; ++l) j(k, l) += d * b[3 * i + l];
-    }
-  return j;
-}
 
 // f_eps(J) = (1 - theta) tr(J^T J) / chi^(2/3) + theta (D^2 + 1) / chi.
 double energy_of(const Eigen::Matrix3d& j, double eps) {
@@ -127,14 +114,14 @@ BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<
   auto energy = [&](const std::vector<double>& x, double eps) {
     double e = 0;
     for (int t = 0; t < nt; ++t)
-      if (!forced[t]) e += weight[t] * energy_of(jacobian(data, t, x), eps);
+      if (!forced[t]) e += weight[t] * energy_of(relative_jacobian(data, t, x), eps);
     return e;
   };
   auto min_det = [&](const std::vector<double>& x) {
     double m = std::numeric_limits<double>::infinity();
     for (int t = 0; t < nt; ++t) {
       if (forced[t]) continue;
-      const double d = jacobian(data, t, x).determinant();
+      const double d = relative_jacobian(data, t, x).determinant();
       m = std::isfinite(d) ? std::min(m, d) : -std::numeric_limits<double>::infinity();
     }
     return m;
@@ -155,7 +142,7 @@ BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<
   auto count_bad = [&](const std::vector<double>& xv) {
     int b = 0;
     for (int t = 0; t < nt; ++t)
-      if (!forced[t]) b += !(jacobian(data, t, xv).determinant() > options.min_relative_det);
+      if (!forced[t]) b += !(relative_jacobian(data, t, xv).determinant() > options.min_relative_det);
     return b;
   };
   int best_bad = count_bad(x);
@@ -175,7 +162,7 @@ BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<
             if (forced[t]) return;
             Vec9 gj;
             Mat9 hj;
-            derivatives(jacobian(data, t, x), eps, gj, hj);
+            derivatives(relative_jacobian(data, t, x), eps, gj, hj);
             // g = B^T gj, h = B^T hj B with B(3k+l, 3i+k) = D(i, l), D = data.jac[t] (4x3):
             // per coordinate pair (k, k') the 4x4 block D H_kk' D^T (a third of the dense cost).
             const auto& d = data.jac[t];

@@ -321,8 +321,6 @@ bool QuadraticProblem::solve_cg(const std::vector<char>& held, const std::vector
 
 // ---------------------------------------------------------------------------------------------
 
-namespace {
-
 Eigen::Matrix3d relative_jacobian(const TetData& data, int t, const std::vector<double>& x) {
   // J = sum_{i>=1} (X_i - X_0) b_i^T (b_0 = -sum b_i): differences first, because slivers of the
   // seamless map have huge b_i and absolute coordinates would cancel catastrophically.
@@ -336,6 +334,9 @@ Eigen::Matrix3d relative_jacobian(const TetData& data, int t, const std::vector<
     }
   return j;
 }
+
+namespace {
+
 
 }  // namespace
 

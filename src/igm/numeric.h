@@ -63,6 +63,9 @@ class ReducedMap {
 /// Assembles sum_t L_t^T H_t L_t and sum_t L_t^T g_t for per-tet 12x12 blocks H_t (corner i,
 /// coordinate k at 3i+k) through a scatter map computed once: the matrix pattern never changes,
 /// so one symbolic factorization serves every solve.
+/// J_t M_t^-1 of tet t for the full variable values x (differences first: slivers have huge b_i).
+Eigen::Matrix3d relative_jacobian(const TetData& data, int t, const std::vector<double>& x);
+
 class ReducedAssembler {
  public:
   /// same_coordinate_only: blocks couple only equal coordinates (the quadratic energy).
