@@ -3,7 +3,7 @@ hexquant_add_stage(core
   SOURCES core/rational.cpp core/octahedral.cpp core/predicates.cpp core/error.cpp core/log.cpp
   DEPS PkgConfig::GMPXX)
 hexquant_add_stage(mesh SOURCES mesh/tet_mesh.cpp DEPS hexquant::core)
-hexquant_add_stage(io SOURCES io/hexex.cpp DEPS hexquant::core)
+hexquant_add_stage(io SOURCES io/hexex.cpp io/hex_mesh_io.cpp io/hex_mesh_write.cpp DEPS hexquant::core)
 hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
   DEPS hexquant::mesh hexquant::io)
 hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp generate/polycube.cpp
@@ -20,7 +20,7 @@ hexquant_add_stage(igm
     igm/barrier.cpp igm/check.cpp igm/constraints.cpp
   DEPS hexquant::param Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
-  extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
+  extract/pieces.cpp extract/structure.cpp extract/distance.cpp
   DEPS hexquant::igm)
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp

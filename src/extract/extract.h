@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Stage: hex mesh extraction from an integer-grid map (the pre-image of the integer grid, in the
 // spirit of HexEx, Lyon et al. 2016; see ../shared/docs/hexex.md), the quality and validity report
-// of a hex mesh, and the hex mesh writers (.mesh, .vtk, .ovm; ../shared/docs/formats.md).
+// of a hex mesh. HexMesh is mesh/hex_mesh.h; its readers and writers are io/hex_mesh_io.h.
 //
 // Requires: a ParamMesh whose map is an integer-grid map (every transition has an integer
 //   translation, singular edges lie on integer grid lines, boundary faces on integer planes), and
@@ -22,19 +22,11 @@
 #include "core/log.h"
 #include "core/rational.h"
 #include "igm/igm.h"
+#include "io/hex_mesh_io.h"
+#include "mesh/hex_mesh.h"
 #include "param/param.h"
 
 namespace hexquant {
-
-/// A pure hexahedral mesh. Corner order of every hex is the VTK/MEDIT/HexaLab order of local cube
-/// coordinates (000, 100, 110, 010, 001, 101, 111, 011): corners 0-1-2-3 form a face whose
-/// right-hand normal points towards 4-5-6-7, and corner i+4 is adjacent to corner i.
-struct HexMesh {
-  std::vector<Vec3d> vertices;
-  std::vector<std::array<int, 8>> hexes;
-  int n_vertices() const { return static_cast<int>(vertices.size()); }
-  int n_hexes() const { return static_cast<int>(hexes.size()); }
-};
 
 // ---------------------------------------------------------------------------------------------
 // Integer-grid-map validation
@@ -167,16 +159,7 @@ struct HexMeshReport {
 HexMeshReport check_hex_mesh(const HexMesh& m, const MapReference& ref,
                              const CheckOptions& options = {});
 
-// ---------------------------------------------------------------------------------------------
-// Writers
-
-enum class HexFormat { Medit, Vtk, Ovm };
-/// Format from the file extension (.mesh, .vtk, .ovm); Usage error otherwise.
-Result<HexFormat> hex_format_for(const std::string& path);
-/// File content: MEDIT .mesh (hex-only, 1-based), VTK legacy ASCII (VTK_HEXAHEDRON, one hex per
-/// line), OpenVolumeMesh ASCII (half-face normals pointing into the cell).
-std::string format_hex_mesh(const HexMesh& m, HexFormat format);
-/// Writes atomically, format chosen by extension.
-Result<bool> write_hex_mesh(const std::string& path, const HexMesh& m);
+// The hex mesh writers (HexFormat, hex_format_for, format_hex_mesh, write_hex_mesh) are in
+// io/hex_mesh_io.h, included above.
 
 }  // namespace hexquant

@@ -3,10 +3,13 @@
 // HexMesh corners are in VTK order, which is also MEDIT's (and HexaLab's) order, so .mesh and
 // .vtk write them unchanged; .ovm stores cells as half-faces whose normals point into the cell.
 #include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <cstdint>
+#include <stdexcept>
 #include <unordered_map>
 
-#include "extract/extract.h"
+#include "io/hex_mesh_io.h"
 #include "io/hexex.h"
 
 namespace hexquant {
@@ -30,7 +33,8 @@ void put_point(std::string& s, const Vec3d& p) {
   put(s, p[2]);
 }
 
-std::string medit(const HexMesh& m) {
+std::string medit(const HexMesh& m, const std::vector<HexCellField>& fields) {
+  const std::vector<int>* refs = fields.empty() ? nullptr : &fields.front().values;
   std::string s = "MeshVersionFormatted 2\nDimension 3\nVertices\n";
   put(s, static_cast<long long>(m.n_vertices()));
   s += '\n';
@@ -41,19 +45,21 @@ std::string medit(const HexMesh& m) {
   s += "Hexahedra\n";
   put(s, static_cast<long long>(m.n_hexes()));
   s += '\n';
-  for (const auto& h : m.hexes) {
-    for (int v : h) {
+  for (int h = 0; h < m.n_hexes(); ++h) {
+    for (int v : m.hexes[h]) {
       put(s, static_cast<long long>(v) + 1);
       s += ' ';
     }
-    s += "0\n";
+    put(s, refs ? static_cast<long long>((*refs)[h]) : 0LL);
+    s += '\n';
   }
   s += "End\n";
   return s;
 }
 
-std::string vtk(const HexMesh& m) {
-  std::string s = "# vtk DataFile Version 3.0\nhexquant hex mesh\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS ";
+std::string vtk(const HexMesh& m, const std::vector<HexCellField>& fields) {
+  std::string s =
+      "# vtk DataFile Version 3.0\nhexquant hex mesh\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS ";
   put(s, static_cast<long long>(m.n_vertices()));
   s += " double\n";
   for (const Vec3d& p : m.vertices) {
@@ -77,13 +83,27 @@ std::string vtk(const HexMesh& m) {
   put(s, static_cast<long long>(m.n_hexes()));
   s += '\n';
   for (int h = 0; h < m.n_hexes(); ++h) s += "12\n";
+  if (!fields.empty()) {
+    s += "CELL_DATA ";
+    put(s, static_cast<long long>(m.n_hexes()));
+    s += '\n';
+  }
+  for (const HexCellField& f : fields) {
+    s += "SCALARS " + f.name + " int 1\nLOOKUP_TABLE default\n";
+    for (int v : f.values) {
+      put(s, static_cast<long long>(v));
+      s += '\n';
+    }
+  }
   return s;
 }
 
 // The six faces of a hex (HexMesh order) as cycles whose right-hand normal points into the cell,
-// in the order -u, +u, -v, +v, -w, +w of the local cube.
-constexpr int kInwardQuad[6][4] = {{0, 3, 7, 4}, {1, 5, 6, 2}, {0, 4, 5, 1},
-                                   {3, 2, 6, 7}, {0, 1, 2, 3}, {4, 7, 6, 5}};
+// in the order -w, +w, -u, +u, -v, +v of the local cube. The -w face (0,1,2,3) comes first: a
+// reader that takes the first half-face as corners 0-1-2-3 gets the hex's own corner order back
+// whenever the face's stored cycle starts at the hex's corner 0.
+constexpr int kInwardQuad[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 3, 7, 4},
+                                   {1, 5, 6, 2}, {0, 4, 5, 1}, {3, 2, 6, 7}};
 
 struct QuadKeyHash {
   std::size_t operator()(const std::array<int, 4>& k) const {
@@ -177,33 +197,56 @@ std::string ovm(const HexMesh& m) {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
-         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(b)) == a; });
+         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(), [](char a, char b) {
+           return std::tolower(static_cast<unsigned char>(b)) == a;
+         });
 }
 
 }  // namespace
+
+const char* to_string(HexFormat format) {
+  switch (format) {
+    case HexFormat::Medit:
+      return "mesh";
+    case HexFormat::Vtk:
+      return "vtk";
+    case HexFormat::Ovm:
+      return "ovm";
+  }
+  return "?";
+}
 
 Result<HexFormat> hex_format_for(const std::string& path) {
   if (ends_with(path, ".mesh")) return HexFormat::Medit;
   if (ends_with(path, ".vtk")) return HexFormat::Vtk;
   if (ends_with(path, ".ovm")) return HexFormat::Ovm;
-  return make_error(ErrorCode::Usage,
-                    path + ": unknown hex mesh format (use .mesh, .vtk or .ovm)");
+  return make_error(ErrorCode::Usage, path + ": unknown hex mesh format (use .mesh, .vtk or .ovm)");
 }
 
-std::string format_hex_mesh(const HexMesh& m, HexFormat format) {
+std::string format_hex_mesh(const HexMesh& m, HexFormat format,
+                            const std::vector<HexCellField>& fields) {
+  for (const HexCellField& f : fields) {
+    if (f.values.size() != m.hexes.size())
+      throw std::invalid_argument("format_hex_mesh: field '" + f.name + "' has " +
+                                  std::to_string(f.values.size()) + " values for " +
+                                  std::to_string(m.hexes.size()) + " hexes");
+  }
   switch (format) {
-    case HexFormat::Medit: return medit(m);
-    case HexFormat::Vtk: return vtk(m);
-    case HexFormat::Ovm: return ovm(m);
+    case HexFormat::Medit:
+      return medit(m, fields);
+    case HexFormat::Vtk:
+      return vtk(m, fields);
+    case HexFormat::Ovm:
+      return ovm(m);
   }
   return {};
 }
 
-Result<bool> write_hex_mesh(const std::string& path, const HexMesh& m) {
+Result<bool> write_hex_mesh(const std::string& path, const HexMesh& m,
+                            const std::vector<HexCellField>& fields) {
   auto fmt = hex_format_for(path);
   if (!fmt) return fmt.error();
-  return write_file_atomic(path, format_hex_mesh(m, *fmt));
+  return write_file_atomic(path, format_hex_mesh(m, *fmt, fields));
 }
 
 }  // namespace hexquant
