@@ -36,3 +36,9 @@ add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE hexquant::pipeline nlohmann_json::nlohmann_json
   hexquant_flags)
 target_compile_definitions(bench_pipeline PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# bench_requantize: hex-mesh input (paper Sec. 7.2.1, Table 3): base-complex blocks in and out.
+add_executable(bench_requantize bench_requantize.cpp)
+target_link_libraries(bench_requantize PRIVATE hexquant::pipeline nlohmann_json::nlohmann_json
+  hexquant_flags)
+target_compile_definitions(bench_requantize PRIVATE
+  HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -20,14 +20,16 @@ hexquant_add_stage(igm
     igm/barrier.cpp igm/check.cpp igm/constraints.cpp
   DEPS hexquant::param Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
-  extract/pieces.cpp extract/structure.cpp extract/distance.cpp
+  extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/density.cpp
   DEPS hexquant::igm)
+hexquant_add_stage(hexmesh SOURCES hexmesh/topology.cpp hexmesh/induce.cpp hexmesh/base_complex.cpp
+  DEPS hexquant::param)
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
-hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp
+hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp pipeline/requantize.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
-  hexquant::extract)
+  hexquant::extract hexquant::hexmesh)
 
 
 # The command-line interface: one cmd_<name>.cpp per command.
@@ -40,7 +42,8 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_quantize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_igm.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_requantize.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
-  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline
+  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::hexmesh
   CLI11::CLI11 nlohmann_json::nlohmann_json)

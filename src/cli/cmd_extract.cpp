@@ -15,6 +15,7 @@ struct ExtractCliOptions {
   bool force = false;
   bool require_positive = false;
   int hausdorff_samples = 3;
+  int density = 1;
 };
 
 int run_extract(const ExtractCliOptions& o) {
@@ -26,6 +27,7 @@ int run_extract(const ExtractCliOptions& o) {
 
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
+  if (o.density > 1) *pm = scale_map(*pm, o.density);  // K^3 hexes per integer cell
   stage["read"] = sw.seconds();
   log.info("read " + o.input + ": " + std::to_string(pm->mesh.n_tets()) + " tets in " +
            std::to_string(stage["read"].get<double>()) + " s");
@@ -68,6 +70,7 @@ int run_extract(const ExtractCliOptions& o) {
   stage["write"] = sw.seconds();
 
   Json j = hex_report_json(o.input, o.output, ex->stats, ex->mesh, rep, ref);
+  j["density"] = o.density;
   j["written"] = written;
   j["ok"] = pass;
   j["stage_seconds"] = stage;
@@ -119,6 +122,11 @@ void register_extract(CLI::App& app, Commands& commands) {
   cmd->add_option("--hausdorff-samples", o->hausdorff_samples,
                   "Samples per boundary-quad direction for the Hausdorff distance (default 3)")
       ->check(CLI::Range(2, 64));
+  cmd->add_option("--density", o->density,
+                  "Sub-integer resolution (paper Sec. 7.2.1): K hexes per parametric unit along "
+                  "every axis, K^3 per integer cell (the map is scaled by K, which keeps it an "
+                  "integer-grid map; every check applies to the scaled map)")
+      ->check(CLI::Range(1, 64));
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_extract(*o); }});
 }

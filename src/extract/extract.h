@@ -159,6 +159,11 @@ struct HexMeshReport {
 HexMeshReport check_hex_mesh(const HexMesh& m, const MapReference& ref,
                              const CheckOptions& options = {});
 
+/// Sub-integer resolution (paper Sec. 7.2.1): the map scaled by the integer `density` K >= 1
+/// (every chart times K). An integer-grid map stays one (rotations unchanged, translations times
+/// K), and its extraction has K^3 hexes per unit cube of the original.
+ParamMesh scale_map(const ParamMesh& igm, int density);
+
 // The hex mesh writers (HexFormat, hex_format_for, format_hex_mesh, write_hex_mesh) are in
 // io/hex_mesh_io.h, included above.
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "pipeline/pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -58,7 +59,9 @@ std::string count_line(const char* what, std::int64_t n) {
 
 /// Extraction and hex-mesh check, shared by both quantizers.
 void extract_and_check(PipelineResult& r, const PipelineOptions& o, StageClock& clock) {
-  const ParamMesh& map = r.igm->map;
+  std::optional<ParamMesh> scaled;  // the map at sub-integer resolution (density K > 1)
+  if (r.density > 1) scaled = scale_map(r.igm->map, r.density);
+  const ParamMesh& map = scaled ? *scaled : r.igm->map;
   const ParamAnalysis pa = analyze(map);
   ExtractOptions eo = o.extraction;
   eo.logger = o.logger;
@@ -90,11 +93,26 @@ void extract_and_check(PipelineResult& r, const PipelineOptions& o, StageClock& 
   } else if (report.quality.negative > 0 && o.require_positive_jacobian) {
     r.failed_stage = "check";
     r.verdict = std::to_string(report.quality.negative) + " hexes with negative scaled Jacobian";
-  } else if (r.quantized_hexes() >= 0 && r.mesh->n_hexes() != r.quantized_hexes()) {
+  } else if (const std::int64_t k3 = std::int64_t{r.density} * r.density * r.density;
+             r.quantized_hexes() >= 0 && r.mesh->n_hexes() != r.quantized_hexes() * k3) {
     r.failed_stage = "check";
     r.verdict = "the hex count " + std::to_string(r.mesh->n_hexes()) +
-                " differs from the quantized volume " + std::to_string(r.quantized_hexes());
+                " differs from the quantized volume " + std::to_string(r.quantized_hexes()) +
+                (k3 > 1 ? " times density^3 = " + std::to_string(k3) : std::string());
   }
+}
+
+int density_for(const PipelineOptions& o, std::int64_t quantized) {
+  if (o.density > 0) return o.density;
+  if (o.density_target_hexes > 0 && quantized > 0) {
+    // The K whose hex count quantized * K^3 is closest to the target.
+    const double q = static_cast<double>(quantized);
+    const int k0 = static_cast<int>(
+        std::clamp(std::floor(std::cbrt(o.density_target_hexes / q)), 1.0, 1000.0));
+    const auto miss = [&](int k) { return std::abs(q * k * k * k - o.density_target_hexes); };
+    return miss(k0 + 1) < miss(k0) ? k0 + 1 : k0;
+  }
+  return 1;
 }
 
 }  // namespace
@@ -126,7 +144,8 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
   } else {
     r.scale = o.scale;
   }
-  if (!(r.scale > 0) || !std::isfinite(r.scale)) {
+  const bool coarsest = r.scale == 0 && o.quantizer == Quantizer::Qgp;  // (9) with s = 0
+  if (!(r.scale > 0 || coarsest) || !std::isfinite(r.scale)) {
     return make_error(ErrorCode::InvalidInput, input.source + ": the scale must be positive");
   }
 
@@ -207,6 +226,7 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
     r.verdict = "the map's volume " + std::to_string(ir.hexes) +
                 " differs from the quantized volume " + std::to_string(r.quantization->hexes);
   } else if (o.extract) {
+    r.density = density_for(o, r.quantized_hexes());
     extract_and_check(r, o, clock);
   }
   if (r.mesh_report && r.mesh_report->quality.negative > 0 && !o.require_positive_jacobian) {

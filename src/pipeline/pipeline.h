@@ -34,7 +34,7 @@ struct PipelineOptions {
   /// Target number of hexes N (> 0: s = cbrt(N / parametric volume), scale_for_hex_count);
   /// otherwise `scale` is used.
   double target_hexes = 0;
-  double scale = 1.0;
+  double scale = 1.0;  // s >= 0; s = 0 (qgp only) asks for the coarsest valid quantization
   ArcRange range = ArcRange::Integer;
   /// Sanitize the input first (ensure_truly_seamless; only an exact check if it already is).
   bool sanitize = true;
@@ -42,6 +42,12 @@ struct PipelineOptions {
   bool walls_from_input = false;
   /// Stop after the integer-grid map (no extraction), as `hexquant igm` does.
   bool extract = true;
+  /// Sub-integer extraction (paper Sec. 7.2.1): K hexes per parametric unit along each axis (the
+  /// integer-grid map scaled by K, extract/scale_map). K = density if > 0; otherwise, if
+  /// density_target_hexes > 0, the K >= 1 whose quantized hexes * K^3 is closest to it;
+  /// otherwise 1.
+  int density = 1;
+  double density_target_hexes = 0;
   /// Run the independent MC validator (src/mc validate) before quantizing. Default on.
   bool validate_complex = true;
   /// Count hexes with a negative scaled Jacobian as a failed check (default: reported only; a
@@ -62,6 +68,7 @@ struct PipelineStage {
 struct PipelineResult {
   Quantizer quantizer = Quantizer::Qgp;
   double scale = 0;
+  int density = 1;  // K of the extraction (hexes = quantized hexes * K^3)
   // Input and complex.
   int input_tets = 0, tets = 0;  // tets of the input and of the mesh the map was computed on
   bool sanitized = false;        // the sanitizer changed the map
