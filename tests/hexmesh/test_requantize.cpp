@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "extract/extract.h"
 #include "hexmesh/hexmesh.h"
 #include "io/hex_mesh_io.h"
 #include "support/test_support.h"
@@ -82,9 +83,26 @@ TEST(RequantizeCli, OwnQuantizationAtDensityOneReproducesTheMesh) {
   const std::string dir = test::temp_dir();
   const std::string map = dir + "/p3.hexex", mesh = dir + "/p3.mesh";
   ASSERT_EQ(run_cli({"generate", "prism-3", "--resolution", "2", "-o", map, "-q"}).exit_code, 0);
-  const auto m = run_cli({"mesh", map, "--hexes", "300", "-o", mesh, "-q", "--json"});
+  const std::string igm = dir + "/p3_igm.hexex";
+  const auto m = run_cli({"mesh", map, "--hexes", "300", "-o", mesh, "--igm", igm, "-q", "--json"});
   ASSERT_EQ(m.exit_code, 0) << m.err;
   const int hexes = m.json()["hexes"].get<int>();
+  {
+    // The map the pipeline extracted the mesh from and the map the mesh induces have the same
+    // singular structure: lengths per valence in grid units, nodes, links.
+    auto pm = load_param_mesh(igm);
+    ASSERT_TRUE(pm.ok()) << pm.error().message;
+    const ParamAnalysis pa = analyze(*pm);
+    const HexMesh h = read(mesh);
+    auto t = build_hex_topology(h);
+    ASSERT_TRUE(t.ok()) << t.error().message;
+    auto im = induce_seamless_map(h, *t);
+    ASSERT_TRUE(im.ok()) << im.error().message;
+    const ParamAnalysis ia = analyze(im->map);
+    EXPECT_EQ(map_reference(*pm, pa).singular_length, map_reference(im->map, ia).singular_length);
+    EXPECT_EQ(pa.singular_nodes.size(), ia.singular_nodes.size());
+    EXPECT_EQ(pa.singular_links.size(), ia.singular_links.size());
+  }
   const auto r = run_cli({"requantize", mesh, "-o", dir + "/p3_rq.mesh", "--scale", "1",
                           "--density", "1", "--json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
