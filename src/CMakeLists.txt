@@ -21,7 +21,8 @@ hexquant_add_stage(igm
   DEPS hexquant::param Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
-  DEPS hexquant::igm)
+  extract/raster_geom.cpp extract/raster.cpp extract/raster_cells.cpp
+  DEPS hexquant::igm TBB::tbb)
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)

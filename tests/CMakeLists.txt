@@ -32,7 +32,8 @@ hexquant_add_test(mc SOURCES mc/test_mc_synthetic.cpp mc/test_mc_validator.cpp m
   mc/test_mc_cli.cpp mc/synthetic.cpp mc/mc_invariants.cpp DEPS hexquant::mc hexquant::io)
 hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.cpp
   extract/test_writers.cpp extract/test_extract_data.cpp extract/igm_builders.cpp
-  extract/mesh_readers.cpp DEPS hexquant::extract hexquant::param)
+  extract/mesh_readers.cpp extract/test_raster.cpp extract/mesh_compare.cpp
+  DEPS hexquant::extract hexquant::param)
 hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp seamless/test_cli_auto_sanitize.cpp
   seamless/test_auto_sanitize_datasets.cpp DEPS hexquant::seamless hexquant::generate)

@@ -26,6 +26,7 @@
 #include "core/predicates.h"
 #include "extract/extract.h"
 #include "extract/pieces.h"
+#include "extract/raster.h"
 
 namespace hexquant {
 
@@ -41,8 +42,8 @@ int find_piece(const Pieces& p, int t, const Vec3i& k) {
   };
   const auto first = p.list.begin() + p.tet_begin[t];
   const auto last = p.list.begin() + p.tet_begin[t + 1];
-  const auto it = std::lower_bound(first, last, k,
-                                   [&](const Piece& pc, const Vec3i& key) { return less(pc.k, key); });
+  const auto it = std::lower_bound(
+      first, last, k, [&](const Piece& pc, const Vec3i& key) { return less(pc.k, key); });
   if (it == last || !(it->k == k)) return -1;
   return static_cast<int>(it - p.list.begin());
 }
@@ -128,25 +129,40 @@ Rational parametric_volume(const ParamMesh& pm) {
   return sum;
 }
 
-Result<ExtractResult> extract_hex_mesh(const ParamMesh& igm, const ParamAnalysis& pa,
-                                       const ExtractOptions& options) {
-  Stopwatch clock;
-  ExtractResult res;
+const char* to_string(ExtractMethod m) {
+  switch (m) {
+    case ExtractMethod::Raster:
+      return "raster";
+    case ExtractMethod::Pieces:
+      return "pieces";
+    default:
+      return "auto";
+  }
+}
+
+namespace {
+
+/// The rasterizing extractor (raster.h); false with a reason if the map is outside its contract.
+bool extract_by_raster(const ParamMesh& igm, const ParamAnalysis& pa, ExtractResult& res,
+                       std::string& reason) {
+  RasterMap rm(igm);
+  if (!rasterize(pa, rm, reason)) return false;
+  std::vector<std::array<int, 8>> hexes;
+  if (!assemble_hexes(rm, hexes, reason)) return false;
+  ExtractStats& stats = res.stats;
+  stats.proper_tets = stats.tets;
+  stats.exact_fallback_tets = rm.big_tets;
+  stats.grid_points = static_cast<std::int64_t>(rm.recs.size());
+  stats.cells = static_cast<int>(hexes.size());
+  res.mesh.vertices = std::move(rm.positions);
+  res.mesh.hexes = std::move(hexes);
+  return true;
+}
+
+void extract_by_pieces(const ParamMesh& igm, const ParamAnalysis& pa, const ExtractOptions& options,
+                       ExtractResult& res) {
   ExtractStats& stats = res.stats;
   const TetMesh& m = igm.mesh;
-  stats.tets = m.n_tets();
-  if (static_cast<int>(pa.param_sign.size()) != m.n_tets() ||
-      static_cast<int>(pa.face_rotation.size()) != m.n_faces())
-    return make_error(ErrorCode::StageFailed, "extract: the analysis does not belong to this map");
-  IgmCheckOptions check_options;
-  check_options.check_features = false;  // Def. 3 does not require features on the grid
-  stats.igm = check_integer_grid_map(igm, pa, check_options);
-  if (!stats.igm.grid_ok() && !options.force) {
-    return make_error(ErrorCode::InvalidInput,
-                      (igm.source.empty() ? std::string("input") : igm.source) +
-                          ": not an integer-grid map: " + stats.igm.grid_reason);
-  }
-
   Context cx(igm, pa, options);
   prepare(cx, stats);
 
@@ -290,6 +306,56 @@ Result<ExtractResult> extract_hex_mesh(const ParamMesh& igm, const ParamAnalysis
     } else if (n_all[o] > 0) {
       res.mesh.vertices[o] = n_all[o] == 1 ? sum_all[o] : (1.0 / n_all[o]) * sum_all[o];
     }
+  }
+}
+
+}  // namespace
+
+Result<ExtractResult> extract_hex_mesh(const ParamMesh& igm, const ParamAnalysis& pa,
+                                       const ExtractOptions& options) {
+  Stopwatch clock;
+  ExtractResult res;
+  ExtractStats& stats = res.stats;
+  const TetMesh& m = igm.mesh;
+  stats.tets = m.n_tets();
+  if (static_cast<int>(pa.param_sign.size()) != m.n_tets() ||
+      static_cast<int>(pa.face_rotation.size()) != m.n_faces())
+    return make_error(ErrorCode::StageFailed, "extract: the analysis does not belong to this map");
+  IgmCheckOptions check_options;
+  check_options.check_features = false;  // Def. 3 does not require features on the grid
+  stats.igm = check_integer_grid_map(igm, pa, check_options);
+  if (!stats.igm.grid_ok() && !options.force) {
+    return make_error(ErrorCode::InvalidInput,
+                      (igm.source.empty() ? std::string("input") : igm.source) +
+                          ": not an integer-grid map: " + stats.igm.grid_reason);
+  }
+  const bool injective =
+      std::all_of(pa.param_sign.begin(), pa.param_sign.end(), [](std::int8_t s) { return s > 0; });
+  bool done = false;
+  if (options.method != ExtractMethod::Pieces && injective && stats.igm.grid_ok()) {
+    std::string reason;
+    done = extract_by_raster(igm, pa, res, reason);
+    if (!done) {
+      if (options.method == ExtractMethod::Raster)
+        return make_error(ErrorCode::StageFailed, "extract (raster): " + reason);
+      const IgmCheck igm_check = std::move(stats.igm);
+      res = ExtractResult{};
+      stats.tets = m.n_tets();
+      stats.igm = igm_check;
+      stats.raster_fallback = reason;
+      options.logger.info("extract: raster extraction failed (" + reason +
+                          "); using the piece extractor");
+    } else {
+      stats.method = "raster";
+    }
+  } else if (options.method == ExtractMethod::Raster) {
+    return make_error(ErrorCode::InvalidInput,
+                      "extract (raster): the map has inverted or degenerate tets or is not an "
+                      "integer-grid map");
+  }
+  if (!done) {
+    extract_by_pieces(igm, pa, options, res);
+    stats.method = "pieces";
   }
   stats.hexes = res.mesh.n_hexes();
   stats.seconds = clock.seconds();

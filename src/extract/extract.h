@@ -42,7 +42,15 @@ struct HexMesh {
 // ---------------------------------------------------------------------------------------------
 // Extraction
 
+/// How the hex mesh is extracted. Raster: the rasterizing extractor for locally injective maps
+/// (every tet positively oriented; HexHex-style, linear, parallel). Pieces: the defect-tolerant
+/// extractor (per (tet, unit cube) pieces; bridges degenerate tets, skips cells at inverted ones).
+/// Auto: Raster when every tet is positive, Pieces otherwise or if Raster reports a failure.
+enum class ExtractMethod { Auto, Raster, Pieces };
+const char* to_string(ExtractMethod m);
+
 struct ExtractOptions {
+  ExtractMethod method = ExtractMethod::Auto;
   /// Extract even if check_integer_grid_map() fails (the result is then whatever part of the
   /// grid is consistent; cells crossing non-integer transitions are skipped and counted).
   bool force = false;
@@ -58,24 +66,28 @@ struct ExtractOptions {
 /// zero in every skipped_* / defective_* / merged_* field.
 struct ExtractStats {
   int tets = 0, proper_tets = 0, inverted_tets = 0, degenerate_tets = 0;
-  int oversized_tets = 0;             // skipped because of max_cubes_per_tet
-  int exact_fallback_tets = 0;        // tets evaluated with GMP integers (coordinates too large
-                                      // for the exact 128-bit path)
-  std::int64_t pieces = 0;            // (tet, unit cube) pairs with overlapping interiors
-  int cells = 0;                      // connected pre-images of open unit cubes
-  int hexes = 0;                      // emitted cells
-  int skipped_cells_near_inverted = 0;  // cells whose closure touches an inverted tet
-  int skipped_cells_open = 0;         // cells running into the boundary, a non-seamless or
-                                      // non-integer face, or out of a degenerate cluster
-  int skipped_cells_inconsistent = 0; // multi-sheeted cells, corner conflicts, missing corners
+  int oversized_tets = 0;                 // skipped because of max_cubes_per_tet
+  int exact_fallback_tets = 0;            // tets evaluated with GMP integers (coordinates too large
+                                          // for the exact 128-bit path)
+  std::int64_t pieces = 0;                // (tet, unit cube) pairs with overlapping interiors
+  int cells = 0;                          // connected pre-images of open unit cubes
+  int hexes = 0;                          // emitted cells
+  int skipped_cells_near_inverted = 0;    // cells whose closure touches an inverted tet
+  int skipped_cells_open = 0;             // cells running into the boundary, a non-seamless or
+                                          // non-integer face, or out of a degenerate cluster
+  int skipped_cells_inconsistent = 0;     // multi-sheeted cells, corner conflicts, missing corners
   int skipped_cells_repeated_vertex = 0;  // cells whose 8 corners are not distinct
-  int merged_vertices = 0;            // grid points merged across degenerate tets
-  int bridged_degenerate_faces = 0;   // face crossings routed through degenerate tets
+  int merged_vertices = 0;                // grid points merged across degenerate tets
+  int bridged_degenerate_faces = 0;       // face crossings routed through degenerate tets
   int skipped_cells() const {
     return skipped_cells_near_inverted + skipped_cells_open + skipped_cells_inconsistent +
            skipped_cells_repeated_vertex;
   }
-  IgmCheck igm;  // igm/igm.h's Def. 3 check (features not required); also when forced
+  IgmCheck igm;        // igm/igm.h's Def. 3 check (features not required); also when forced
+  std::string method;  // "raster" or "pieces": the extractor that produced the mesh
+  std::string raster_fallback;   // why Auto fell back from raster to pieces (empty if it did not)
+  std::int64_t grid_points = 0;  // raster: (tet, grid point) records
+  std::int64_t trace_steps = 0;  // raster: face crossings of the corner traces
   double seconds = 0;
 };
 
@@ -111,10 +123,10 @@ std::array<Vec3d, 8> hex_corners(const HexMesh& m, int h);
 
 struct QualityStats {
   static constexpr int kBins = 10;  // histogram of the 8-corner SJ over [-1, 1], bin width 0.2
-  double min_sj = 1, mean_sj = 1;        // Knupp 8-corner (headline)
+  double min_sj = 1, mean_sj = 1;   // Knupp 8-corner (headline)
   double min_sj_centre = 1, mean_sj_centre = 1;  // with the centre sample (Verdict/HexaLab)
-  int negative = 0;     // hexes with 8-corner SJ < 0
-  int nonpositive = 0;  // hexes with 8-corner SJ <= 0 (inverted or flat)
+  int negative = 0;                              // hexes with 8-corner SJ < 0
+  int nonpositive = 0;                           // hexes with 8-corner SJ <= 0 (inverted or flat)
   std::array<int, kBins> histogram{};
 };
 QualityStats hex_quality(const HexMesh& m);
@@ -129,7 +141,7 @@ struct MapReference {
   /// Input singular structure: (boundary?, valence in hexes around the edge) -> total length of
   /// those singular tet edges in grid units (exact). Valence = the edge's quarter turns.
   std::map<std::pair<bool, int>, Rational> singular_length;
-  int undecided_edges = 0;     // edges whose valence the analysis could not decide
+  int undecided_edges = 0;  // edges whose valence the analysis could not decide
   std::vector<std::array<Vec3d, 3>> boundary_triangles;  // tet mesh boundary, for Hausdorff
 };
 MapReference map_reference(const ParamMesh& pm, const ParamAnalysis& pa);
@@ -141,8 +153,8 @@ struct CheckOptions {
 };
 
 struct StructureCheck {
-  std::string name;    // stable key: hex_cells, quad_faces, closed_boundary, hex_count,
-                       // singular_structure
+  std::string name;  // stable key: hex_cells, quad_faces, closed_boundary, hex_count,
+                     // singular_structure
   bool pass = false;
   std::string detail;  // one line: counts, or the first offending element and why
 };
