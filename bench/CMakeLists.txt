@@ -9,8 +9,9 @@ add_executable(bench_mc bench_mc.cpp)
 target_link_libraries(bench_mc PRIVATE hexquant::mc hexquant_flags)
 target_compile_definitions(bench_mc PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # bench_extract: hex extraction and quality report on the *_q integer-grid maps and growing boxes.
-add_executable(bench_extract bench_extract.cpp)
-target_link_libraries(bench_extract PRIVATE hexquant::extract hexquant_flags)
+add_executable(bench_extract bench_extract.cpp ${PROJECT_SOURCE_DIR}/tests/extract/mesh_compare.cpp)
+target_include_directories(bench_extract PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_extract PRIVATE hexquant::extract TBB::tbb hexquant_flags)
 target_compile_definitions(bench_extract PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # Sanitization (src/seamless): bench_sanitize [--reps N] [--quick] [--walls].
 add_executable(bench_sanitize bench_sanitize.cpp ${PROJECT_SOURCE_DIR}/tests/seamless/synthetic.cpp)

@@ -1,23 +1,36 @@
 // SPDX-License-Identifier: MIT
 // Benchmark of hex extraction and the quality/validity report.
-//   bench_extract [--runs N] [FILE.hexex ...]
+//   bench_extract [--runs N] [--threads T] [--method auto|raster|pieces] [--verify]
+//                 [--scale S] [--dir DIR] [FILE.hexex ...]
 // Without files: the integer-grid maps ../shared/data/mc3d-tests/*_q.hexex, then synthetic boxes
 // of growing size (the cost per tet should stay flat: extraction is linear in the tet count).
+// --dir adds every .hexex in DIR. --scale S multiplies every chart by the integer S (an
+// integer-grid map with S^3 times the hexes, HexHex's IGM scaling). --threads T caps TBB's
+// parallelism (default: all cores). --verify also runs the piece extractor and compares the
+// meshes (tests/extract/mesh_compare: vertex positions bit for bit, hexes with orientation).
+// Times are CPU seconds of the process (std::clock: all threads), so the load of a shared
+// machine inflates them less than wall clock; "wall" is the wall clock of the extraction.
+#include <tbb/global_control.h>
+
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "extract/extract.h"
+#include "extract/mesh_compare.h"
 
 using namespace hexquant;
 
 namespace {
 
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -25,46 +38,67 @@ double median(std::vector<double> v) {
 }
 
 struct Row {
-  std::string name;
+  std::string name, method, same = "-";
   int tets = 0, hexes = 0;
-  double extract_s = 0, extract_cpu = 0, quality_s = 0, check_s = 0;
-  double min_sj = 0, mean_sj = 0;
+  double extract_s = 0, extract_cpu = 0, check_cpu = 0, pieces_cpu = 0;
+  double min_sj = 0;
   bool valid = false;
 };
 
-Row measure(const std::string& name, const ParamMesh& pm, int runs) {
+Row measure(const std::string& name, const ParamMesh& pm, int runs, ExtractMethod method,
+            bool verify) {
   const ParamAnalysis pa = analyze(pm);
   Row r;
   r.name = name;
   r.tets = pm.mesh.n_tets();
-  std::vector<double> ex, excpu, q, ch;
+  std::vector<double> ex, excpu, ch;
   const MapReference ref = map_reference(pm, pa);
+  ExtractOptions o;
+  o.method = method;
+  HexMesh mesh;
   for (int i = 0; i < runs; ++i) {
     Stopwatch sw;
-    const double c0 = cpu_seconds();
-    auto res = extract_hex_mesh(pm, pa);
+    double c0 = cpu_seconds();
+    auto res = extract_hex_mesh(pm, pa, o);
     excpu.push_back(cpu_seconds() - c0);
     ex.push_back(sw.seconds());
     if (!res) {
       std::fprintf(stderr, "%s: %s\n", name.c_str(), res.error().message.c_str());
       std::exit(1);
     }
-    sw.reset();
-    const QualityStats qs = hex_quality(res->mesh);
-    q.push_back(sw.seconds());
-    sw.reset();
+    c0 = cpu_seconds();
     const HexMeshReport rep = check_hex_mesh(res->mesh, ref);
-    ch.push_back(sw.seconds());
+    ch.push_back(cpu_seconds() - c0);
     r.hexes = res->mesh.n_hexes();
-    r.min_sj = qs.min_sj;
-    r.mean_sj = qs.mean_sj;
+    r.min_sj = rep.quality.min_sj;
     r.valid = rep.valid_mesh;
+    r.method = res->stats.method;
+    if (!res->stats.raster_fallback.empty()) r.method += "!";
+    mesh = std::move(res->mesh);
   }
   r.extract_s = median(ex);
   r.extract_cpu = median(excpu);
-  r.quality_s = median(q);
-  r.check_s = median(ch);
+  r.check_cpu = median(ch);
+  if (verify) {
+    ExtractOptions po;
+    po.method = ExtractMethod::Pieces;
+    const double c0 = cpu_seconds();
+    auto p = extract_hex_mesh(pm, pa, po);
+    r.pieces_cpu = cpu_seconds() - c0;
+    const std::string d = p ? test::mesh_difference(mesh, p->mesh) : p.error().message;
+    r.same = d.empty() ? "yes" : "NO: " + d;
+  }
   return r;
+}
+
+/// The map S u: an integer-grid map with S^3 times the hexes (transitions stay integral).
+ParamMesh scaled(const ParamMesh& pm, int s) {
+  std::vector<Vec3Q> chart = pm.chart;
+  for (auto& u : chart)
+    for (int c = 0; c < 3; ++c) u[c] *= s;
+  auto out = make_param_mesh(pm.mesh.positions(), pm.mesh.tets(), std::move(chart));
+  if (!out) std::exit(1);
+  return std::move(out).value();
 }
 
 // The box [0,n]^3 with 2x2x2 Kuhn cubes per unit (48 tets per hex), identity map.
@@ -107,16 +141,39 @@ ParamMesh box(int n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int runs = 5;
+  int runs = 5, threads = 0, scale = 1;
+  bool verify = false;
+  ExtractMethod method = ExtractMethod::Auto;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs" && i + 1 < argc) {
       runs = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--threads" && i + 1 < argc) {
+      threads = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--scale" && i + 1 < argc) {
+      scale = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--verify") {
+      verify = true;
+    } else if (a == "--method" && i + 1 < argc) {
+      const std::string m = argv[++i];
+      method = m == "raster"   ? ExtractMethod::Raster
+               : m == "pieces" ? ExtractMethod::Pieces
+                               : ExtractMethod::Auto;
+    } else if (a == "--dir" && i + 1 < argc) {
+      std::vector<std::string> in_dir;
+      for (const auto& e : std::filesystem::directory_iterator(argv[++i]))
+        if (e.path().extension() == ".hexex") in_dir.push_back(e.path().string());
+      std::sort(in_dir.begin(), in_dir.end());
+      files.insert(files.end(), in_dir.begin(), in_dir.end());
     } else {
       files.push_back(a);
     }
   }
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  threads);
   const bool defaults = files.empty();
   if (defaults) {
     for (const char* f : {"hand_q", "fancy_ring_q", "rockerarm_q"}) {
@@ -131,20 +188,36 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", pm.error().message.c_str());
       return 1;
     }
-    rows.push_back(measure(std::filesystem::path(f).stem().string(), *pm, runs));
+    std::string name = std::filesystem::path(f).stem().string();
+    if (name.size() > 30) name = name.substr(name.size() - 30);
+    if (scale > 1) {
+      rows.push_back(
+          measure(name + "*" + std::to_string(scale), scaled(*pm, scale), runs, method, verify));
+    } else {
+      rows.push_back(measure(name, *pm, runs, method, verify));
+    }
   }
   if (defaults) {
-    for (int n : {4, 8, 12}) rows.push_back(measure("box" + std::to_string(n), box(n), runs));
+    for (int n : {4, 8, 12})
+      rows.push_back(measure("box" + std::to_string(n), box(n), runs, method, verify));
   }
-  std::printf("hex extraction, median of %d runs (seconds; extract = wall clock, cpu = process "
-              "CPU time, us/tet from cpu; quality = SJ stats, checks = full report)\n",
-              runs);
-  std::printf("%-14s %8s %7s %9s %9s %9s %9s %8s %7s %7s %5s\n", "input", "tets", "hexes",
-              "extract", "cpu", "quality", "checks", "us/tet", "minSJ", "meanSJ", "valid");
+  std::printf(
+      "hex extraction, median of %d runs, %s threads (CPU seconds of the process; wall = "
+      "wall clock of the extraction; us/tet and us/hex from CPU; check = full report; "
+      "pieces = the piece extractor's CPU time with --verify; method ! = raster fell back)\n",
+      runs, threads > 0 ? std::to_string(threads).c_str() : "all");
+  std::printf("%-32s %8s %9s %-7s %9s %9s %8s %8s %9s %9s %6s %5s %s\n", "input", "tets", "hexes",
+              "method", "wall", "cpu", "us/tet", "us/hex", "check", "pieces", "minSJ", "valid",
+              "same");
+  int same = 0, differ = 0;
   for (const Row& r : rows) {
-    std::printf("%-14s %8d %7d %9.4f %9.4f %9.4f %9.4f %8.2f %7.3f %7.3f %5s\n", r.name.c_str(),
-                r.tets, r.hexes, r.extract_s, r.extract_cpu, r.quality_s, r.check_s,
-                1e6 * r.extract_cpu / r.tets, r.min_sj, r.mean_sj, r.valid ? "yes" : "no");
+    std::printf("%-32s %8d %9d %-7s %9.4f %9.4f %8.2f %8.3f %9.4f %9.4f %6.3f %5s %s\n",
+                r.name.c_str(), r.tets, r.hexes, r.method.c_str(), r.extract_s, r.extract_cpu,
+                1e6 * r.extract_cpu / r.tets, 1e6 * r.extract_cpu / std::max(1, r.hexes),
+                r.check_cpu, r.pieces_cpu, r.min_sj, r.valid ? "yes" : "no", r.same.c_str());
+    if (r.same == "yes") ++same;
+    if (r.same.rfind("NO", 0) == 0) ++differ;
   }
-  return 0;
+  if (verify) std::printf("identical meshes: %d of %d (%d differ)\n", same, same + differ, differ);
+  return differ == 0 ? 0 : 1;
 }

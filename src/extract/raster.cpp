@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 
 #include "extract/raster.h"
 
@@ -61,8 +62,8 @@ struct Rasterizer {
   }
 
   /// Octants whose diagonal lies in t's closed cone at the point, with the tie rule.
-  template <class Int>
-  std::uint8_t held_octants(int t, const TetGeom<Int>& g, std::uint8_t zero) const {
+  template <class G>
+  std::uint8_t held_octants(int t, const G& g, std::uint8_t zero) const {
     if (zero == 0) return 0xff;
     std::uint8_t held = 0;
     for (int code = 0; code < 8; ++code) {
@@ -88,8 +89,8 @@ struct Rasterizer {
     return held;
   }
 
-  template <class Int>
-  Vec3d pre_image(int t, const TetGeom<Int>& g, const std::array<Int, 4>& f) const {
+  template <class G, class F>
+  Vec3d pre_image(int t, const G& g, const std::array<F, 4>& f) const {
     std::array<int, 4> order{0, 1, 2, 3};
     std::sort(order.begin(), order.end(), [&](int a, int b) { return m.tet(t)[a] < m.tet(t)[b]; });
     Vec3d x{0, 0, 0};
@@ -100,8 +101,8 @@ struct Rasterizer {
     return x;
   }
 
-  template <class Int>
-  void emit(int t, const TetGeom<Int>& g, const Vec3i& q, const std::array<Int, 4>& f) {
+  template <class G, class F>
+  void emit(int t, const G& g, const Vec3i& q, const std::array<F, 4>& f) {
     RasterRecord r;
     for (int c = 0; c < 3; ++c) {
       if (q[c] <= -kCoordLimit || q[c] >= kCoordLimit) {
@@ -123,59 +124,57 @@ struct Rasterizer {
     out.recs.push_back(r);
   }
 
-  /// All grid points of the closed tet, in (z, y, x) order.
-  template <class Int>
-  void raster_tet(int t, const TetGeom<Int>& g) {
-    const ScaledTet<Int>& st = g.st;
+  /// All grid points of the closed tet, in (z, y, x) order. Per scanline the span comes from
+  /// floating-point roots of the four planes and is then fixed by exact tests at its two ends
+  /// only: the points between two exactly inside points are inside (convexity).
+  template <class G>
+  void raster_tet(int t, const G& g) {
     Vec3i lo, hi;
-    for (int c = 0; c < 3; ++c) {
-      Int mn = st.p[0][c], mx = mn;
-      for (int i = 1; i < 4; ++i) {
-        if (st.p[i][c] < mn) mn = st.p[i][c];
-        if (st.p[i][c] > mx) mx = st.p[i][c];
-      }
-      lo[c] = to_int64(Int(-floor_div(Int(-mn), st.d))) + st.offset[c];  // ceil
-      hi[c] = to_int64(floor_div(mx, st.d)) + st.offset[c];
+    bbox_of(g, lo, hi);
+    for (int c = 0; c < 3; ++c)
       if (lo[c] > hi[c]) return;
-    }
-    // f_i(x, y, z) = g_i (x - o_x) + c_i(y, z) with g_i = D n_ix.
-    std::array<Int, 4> slope;
-    for (int i = 0; i < 4; ++i) slope[i] = Int(st.d * g.n[i][0]);
-    std::array<Int, 4> f;
+    using F = decltype(g.f(0, Vec3i{}));
+    std::array<F, 4> f;
     for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
-        std::array<Int, 4> c0;
-        const Vec3i base{st.offset[0], y, z};
-        std::int64_t xl = lo[0] - st.offset[0], xh = hi[0] - st.offset[0];
+        auto inside = [&](std::int64_t x) {
+          for (int i = 0; i < 4; ++i)
+            if (g.sign_f(i, Vec3i{x, y, z}) < 0) return false;
+          return true;
+        };
+        long double xl = static_cast<long double>(lo[0]), xh = static_cast<long double>(hi[0]);
         bool empty = false;
         for (int i = 0; i < 4 && !empty; ++i) {
-          c0[i] = g.f(i, base);
-          const int sg = sign_of(slope[i]);
-          if (sg > 0) {
-            const Int b = Int(-floor_div(c0[i], slope[i]));  // ceil(-c0 / slope)
-            if (b > Int(xl)) {
-              if (b > Int(xh))
-                empty = true;
-              else
-                xl = to_int64(b);
-            }
-          } else if (sg < 0) {
-            const Int b = floor_div(c0[i], Int(-slope[i]));
-            if (b < Int(xh)) {
-              if (b < Int(xl))
-                empty = true;
-              else
-                xh = to_int64(b);
-            }
-          } else if (sign_of(c0[i]) < 0) {
-            empty = true;
+          const F c0 = g.f(i, Vec3i{lo[0], y, z});
+          const int sg = slope_sign_of(g, i);
+          if (sg == 0) {
+            empty = sign_of(c0) < 0;
+            continue;
           }
+          const long double root = static_cast<long double>(lo[0]) - approx(c0) / slope_of(g, i);
+          if (sg > 0) xl = std::max(xl, root);
+          if (sg < 0) xh = std::min(xh, root);
         }
-        if (empty || xl > xh) continue;
-        for (int i = 0; i < 4; ++i) f[i] = Int(c0[i] + slope[i] * Int(xl));
-        for (std::int64_t x = xl; x <= xh; ++x) {
-          emit(t, g, Vec3i{x + st.offset[0], y, z}, f);
-          for (int i = 0; i < 4; ++i) f[i] += slope[i];
+        if (empty || xl > xh + 2) continue;
+        std::int64_t a =
+            std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(xl)), lo[0], hi[0]);
+        if (inside(a)) {
+          while (a > lo[0] && inside(a - 1)) --a;
+        } else {
+          while (a < hi[0] && !inside(a)) ++a;
+          if (!inside(a)) continue;
+        }
+        std::int64_t b =
+            std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(xh)), a, hi[0]);
+        if (inside(b)) {
+          while (b < hi[0] && inside(b + 1)) ++b;
+        } else {
+          while (b > a && !inside(b)) --b;
+        }
+        for (std::int64_t x = a; x <= b; ++x) {
+          const Vec3i q{x, y, z};
+          for (int i = 0; i < 4; ++i) f[i] = g.f(i, q);
+          emit(t, g, q, f);
         }
       }
     }

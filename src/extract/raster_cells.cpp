@@ -175,9 +175,9 @@ class Walker {
 
  private:
   /// The face through which the path leaves the tet, or -1 if its end lies inside.
-  template <class Int>
-  static int exit_face(const TetGeom<Int>& g, const Vec3i& q, const Vec3i& qe, const Vec3i& s,
-                       const Vec3i& se, const Vec3i& v, const Vec3i& u, const Vec3i& d) {
+  template <class G>
+  static int exit_face(const G& g, const Vec3i& q, const Vec3i& qe, const Vec3i& s, const Vec3i& se,
+                       const Vec3i& v, const Vec3i& u, const Vec3i& d) {
     int cand[4], nc = 0;
     for (int i = 0; i < 4; ++i) {
       if (g.sign_dir(i, d) >= 0) continue;  // the path does not approach face i

@@ -46,8 +46,8 @@ int bits_of(const Int128& x) {
   return hi ? 128 - std::countl_zero(hi) : 64 - std::countl_zero(lo);
 }
 
-/// True if D (extent + 3 + margin) < 2^kRasterBits on every axis (then every evaluated point and
-/// every P_i is below the bound of raster_geom.h).
+/// True if (max P - min P) + 4 D < 2^kRasterBits on every axis: it bounds D (extent + 2), with
+/// extent = ceil(max u) - floor(min u), and every |P_i| (raster_geom.h).
 template <class Int>
 bool within_bound(const ScaledTet<Int>& st) {
   for (int c = 0; c < 3; ++c) {
@@ -56,8 +56,7 @@ bool within_bound(const ScaledTet<Int>& st) {
       if (st.p[i][c] < mn) mn = st.p[i][c];
       if (st.p[i][c] > mx) mx = st.p[i][c];
     }
-    // |P| <= D (extent + 1) and the evaluated points are within extent + 2 + margin of o.
-    const Int span = Int(mx - mn + st.d * Int(4 + kRasterMargin));
+    const Int span = Int(mx - mn + st.d * Int(4));
     if constexpr (std::is_same_v<Int, Int128>) {
       if (bits_of(span) >= kRasterBits) return false;
     } else {
@@ -130,21 +129,38 @@ RasterInput::RasterInput(const ParamMesh& p) : pm(p), double_exact(p.mesh.n_tets
   });
 }
 
+void finish_geom64(TetGeom64& g) {
+  for (int i = 0; i < 4; ++i) {
+    const auto& a = g.p[kTetFace[i][0]];
+    const auto& b = g.p[kTetFace[i][1]];
+    const auto& c = g.p[kTetFace[i][2]];
+    const auto u = TetGeom64::minus(c, a), v = TetGeom64::minus(b, a);  // inward
+    g.n[i] = {Int128(u[1]) * v[2] - Int128(u[2]) * v[1], Int128(u[2]) * v[0] - Int128(u[0]) * v[2],
+              Int128(u[0]) * v[1] - Int128(u[1]) * v[0]};
+  }
+  g.det = wide_dot(g.n[0], TetGeom64::minus(g.p[0], g.p[kTetFace[0][0]]));
+}
+
 void build_geom(const RasterInput& in, int t, AnyGeom& g) {
   g.tet = t;
-  if (in.double_exact[t] && scaled_from_doubles(in.pm, t, g.small.st) && within_bound(g.small.st)) {
+  ScaledTet<Int128> s128;
+  if (in.double_exact[t] && scaled_from_doubles(in.pm, t, s128) && within_bound(s128)) {
     g.big = false;
-    finish_geom(g.small);
+    g.small.d = static_cast<std::int64_t>(s128.d);
+    g.small.offset = s128.offset;
+    for (int i = 0; i < 4; ++i)
+      for (int c = 0; c < 3; ++c) g.small.p[i][c] = static_cast<std::int64_t>(s128.p[i][c]);
+    finish_geom64(g.small);
     return;
   }
   ScaledTet<mpz_class> st = scaled_from_rationals(in.pm, t);
   if (within_bound(st)) {
     g.big = false;
-    g.small.st.d = st.d.get_si();
-    g.small.st.offset = st.offset;
+    g.small.d = st.d.get_si();
+    g.small.offset = st.offset;
     for (int i = 0; i < 4; ++i)
-      for (int c = 0; c < 3; ++c) g.small.st.p[i][c] = st.p[i][c].get_si();
-    finish_geom(g.small);
+      for (int c = 0; c < 3; ++c) g.small.p[i][c] = st.p[i][c].get_si();
+    finish_geom64(g.small);
     return;
   }
   g.big = true;
@@ -158,19 +174,55 @@ double ratio_to_double(const mpz_class& a, const mpz_class& b) {
   return q.get_d();
 }
 
-double ratio_to_double(const Int128& a, const Int128& b) {
-  if (a == 0) return 0;
-  if (a == b) return 1;
+mpz_class to_mpz(const Wide& w) {
+  mpz_class r = to_mpz(w.hi);
+  r <<= 64;
+  return r + to_mpz(Int128(w.lo));
+}
+
+void bbox_of(const TetGeom<mpz_class>& g, Vec3i& lo, Vec3i& hi) {
+  for (int c = 0; c < 3; ++c) {
+    mpz_class mn = g.st.p[0][c], mx = mn;
+    for (int i = 1; i < 4; ++i) {
+      if (g.st.p[i][c] < mn) mn = g.st.p[i][c];
+      if (g.st.p[i][c] > mx) mx = g.st.p[i][c];
+    }
+    lo[c] = to_int64(mpz_class(-floor_div(mpz_class(-mn), g.st.d))) + g.st.offset[c];
+    hi[c] = to_int64(floor_div(mx, g.st.d)) + g.st.offset[c];
+  }
+}
+
+void TetGeom64::bbox(Vec3i& lo, Vec3i& hi) const {
+  auto fdiv = [](std::int64_t a, std::int64_t b) {  // floor(a / b), b > 0
+    std::int64_t q = a / b;
+    if (a % b != 0 && a < 0) --q;
+    return q;
+  };
+  for (int c = 0; c < 3; ++c) {
+    std::int64_t mn = p[0][c], mx = mn;
+    for (int i = 1; i < 4; ++i) {
+      mn = std::min(mn, p[i][c]);
+      mx = std::max(mx, p[i][c]);
+    }
+    lo[c] = -fdiv(-mn, d) + offset[c];
+    hi[c] = fdiv(mx, d) + offset[c];
+  }
+}
+
+double ratio_to_double(const Wide& a, const Wide& b) {
+  if (sign_of(a) == 0) return 0;
+  if (a.hi == b.hi && a.lo == b.lo) return 1;
   static_assert(LDBL_MANT_DIG == 64, "the fast exact quotient needs x87 extended precision");
-  // a, b rounded to 64 bits and the quotient rounded: r = (a / b)(1 + d), |d| < 3.01 * 2^-64, so
-  // r is within 3 units of the last of its 64 bits. Truncating to 53 bits is then exact unless
-  // the 11 discarded bits are within 16 units of a multiple of 2^11 (checked exactly below).
-  const long double r = static_cast<long double>(a) / static_cast<long double>(b);
+  // a, b to 64 bits (hi rounded, lo added: two roundings, no cancellation as a, b >= 0) and the
+  // quotient rounded: r = (a / b)(1 + d), |d| < 5.01 * 2^-64, so r is within 5 units of the last
+  // of its 64 bits. Truncating to 53 bits is then exact unless the 11 discarded bits are within
+  // 32 units of a multiple of 2^11 (decided exactly with GMP below).
+  const long double r = approx(a) / approx(b);
   int e = 0;
   const long double f = std::frexp(r, &e);
   const auto mant = static_cast<std::uint64_t>(std::ldexp(f, 64));
   const std::uint64_t low = mant & 2047u;
-  if (low >= 16 && low <= 2047 - 16) return std::ldexp(static_cast<double>(mant >> 11), e - 53);
+  if (low >= 32 && low <= 2047 - 32) return std::ldexp(static_cast<double>(mant >> 11), e - 53);
   return ratio_to_double(to_mpz(a), to_mpz(b));
 }
 

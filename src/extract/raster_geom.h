@@ -11,6 +11,7 @@
 #include <gmpxx.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "extract/exact_grid.h"
@@ -19,12 +20,41 @@
 
 namespace hexquant::extract_detail {
 
-/// Every point the rasterizer or a trace evaluates lies within kRasterMargin units of the tet's
-/// parametric bounding box. With |D (q - o)| and |P_i| below 2^B, differences are below 2^(B+1),
-/// normal components below 2^(2B+3) and f_i below 3 * 2^(3B+4) < 2^(3B+6): B = 40 keeps every
-/// value below 2^126, so __int128 never overflows.
-inline constexpr int kRasterBits = 40;
-inline constexpr int kRasterMargin = 3;
+/// Every grid point the rasterizer or a trace evaluates in a tet lies within one unit of the tet's
+/// parametric bounding box (a trace's start and end are one unit apart and its path meets the
+/// tet), so |q - o| <= extent + 2 with o = floor(u_0). With |D (q - o)| and |P_i| below 2^B,
+/// differences are below 2^(B+1), normal components below 2^(2B+3) and f_i below
+/// 3 * 2^(3B+4) < 2^(3B+6). With B = 60, coordinates and differences fit int64, normals and
+/// every degree-2 predicate __int128, and f_i the 192-bit Wide below (TetGeom64).
+inline constexpr int kRasterBits = 60;
+
+/// A 192-bit signed integer hi * 2^64 + lo with 0 <= lo < 2^64: the value of f_i in TetGeom64.
+struct Wide {
+  Int128 hi = 0;
+  std::uint64_t lo = 0;
+};
+inline int sign_of(const Wide& w) {
+  return w.hi > 0 ? 1 : w.hi < 0 ? -1 : (w.lo != 0 ? 1 : 0);
+}
+/// n . x exactly, for |n_c| < 2^123 and |x_c| < 2^61 (no intermediate exceeds 2^126).
+inline Wide wide_dot(const std::array<Int128, 3>& n, const std::array<std::int64_t, 3>& x) {
+  Int128 hi = 0, lo = 0;
+  for (int c = 0; c < 3; ++c) {
+    const auto nh = static_cast<std::int64_t>(n[c] >> 64);  // n = nh 2^64 + nl, 0 <= nl < 2^64
+    const auto nl = static_cast<std::uint64_t>(static_cast<UInt128>(n[c]));
+    hi += Int128(nh) * x[c];
+    lo += Int128(nl) * x[c];
+  }
+  hi += lo >> 64;  // arithmetic shift: floor(lo / 2^64)
+  return {hi, static_cast<std::uint64_t>(static_cast<UInt128>(lo))};
+}
+inline long double approx(const Wide& w) {
+  return std::ldexp(static_cast<long double>(w.hi), 64) + static_cast<long double>(w.lo);
+}
+inline long double approx(const mpz_class& x) {
+  return x.get_d();
+}
+mpz_class to_mpz(const Wide& w);
 
 /// A small integer transition x -> R x + t (a signed permutation and an integer translation),
 /// inlined for the inner loops.
@@ -102,6 +132,46 @@ struct TetGeom {
   }
 };
 
+/// The tet with 64-bit scaled coordinates (|P|, |D (q - o)| < 2^60; see kRasterBits): normals
+/// and degree-2 predicates in __int128, f_i in Wide. The same interface as TetGeom<mpz_class>.
+struct TetGeom64 {
+  using I3 = std::array<std::int64_t, 3>;
+  std::array<I3, 4> p;
+  std::int64_t d = 1;
+  Vec3i offset{0, 0, 0};
+  std::array<std::array<Int128, 3>, 4> n;
+  Wide det;
+
+  I3 scaled(const Vec3i& q) const {
+    return {d * (q[0] - offset[0]), d * (q[1] - offset[1]), d * (q[2] - offset[2])};
+  }
+  static I3 minus(const I3& a, const I3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+  Wide f(int i, const Vec3i& q) const {
+    return wide_dot(n[i], minus(scaled(q), p[kTetFace[i][0]]));
+  }
+  int sign_f(int i, const Vec3i& q) const { return sign_of(f(i, q)); }
+  int sign_dir(int i, const Vec3i& x) const {
+    return sign_of(n[i][0] * x[0] + n[i][1] * x[1] + n[i][2] * x[2]);
+  }
+  static int sign_triple(const I3& e, const I3& y, const Vec3i& x) {
+    const Int128 c0 = Int128(e[1]) * y[2] - Int128(e[2]) * y[1];
+    const Int128 c1 = Int128(e[2]) * y[0] - Int128(e[0]) * y[2];
+    const Int128 c2 = Int128(e[0]) * y[1] - Int128(e[1]) * y[0];
+    return sign_of(c0 * x[0] + c1 * x[1] + c2 * x[2]);
+  }
+  int sign_edge(int a, int b, const Vec3i& q, const Vec3i& x) const {
+    return sign_triple(minus(p[b], p[a]), minus(scaled(q), p[a]), x);
+  }
+  int sign_edge_dir(int a, int b, const Vec3i& w, const Vec3i& x) const {
+    return sign_triple(minus(p[b], p[a]), I3{w[0], w[1], w[2]}, x);
+  }
+  /// x-slope of f_i per unit step of the chart's x (D n_ix), approximately, and its exact sign.
+  long double slope(int i) const { return static_cast<long double>(n[i][0]) * d; }
+  int slope_sign(int i) const { return sign_of(n[i][0]); }
+  /// Grid-point bounding box of the closed tet, in chart coordinates.
+  void bbox(Vec3i& lo, Vec3i& hi) const;
+};
+
 template <class Int>
 void finish_geom(TetGeom<Int>& g) {
   for (int i = 0; i < 4; ++i) {
@@ -113,11 +183,29 @@ void finish_geom(TetGeom<Int>& g) {
   g.det = dot(g.n[0], sub(g.st.p[0], g.st.p[kTetFace[0][0]]));
 }
 
+/// x-slope and bounding box of TetGeom<mpz_class> (the interface of TetGeom64).
+inline long double slope_of(const TetGeom<mpz_class>& g, int i) {
+  return static_cast<long double>(mpz_class(g.st.d * g.n[i][0]).get_d());
+}
+inline long double slope_of(const TetGeom64& g, int i) {
+  return g.slope(i);
+}
+inline int slope_sign_of(const TetGeom<mpz_class>& g, int i) {
+  return sgn(g.n[i][0]);
+}
+inline int slope_sign_of(const TetGeom64& g, int i) {
+  return g.slope_sign(i);
+}
+void bbox_of(const TetGeom<mpz_class>& g, Vec3i& lo, Vec3i& hi);
+inline void bbox_of(const TetGeom64& g, Vec3i& lo, Vec3i& hi) {
+  g.bbox(lo, hi);
+}
+
 /// Both instantiations of one tet; `big` says which one is set.
 struct AnyGeom {
   int tet = -1;
   bool big = false;
-  TetGeom<Int128> small;
+  TetGeom64 small;
   TetGeom<mpz_class> large;
   template <class F>
   decltype(auto) visit(F&& f) const {
@@ -134,11 +222,11 @@ struct RasterInput {
 };
 
 /// Builds the geometry of tet t: from the exact doubles with shifts when possible (no GMP),
-/// else from the rationals; chooses __int128 when the bound of kRasterBits holds.
+/// else from the rationals; chooses TetGeom64 when the bound of kRasterBits holds.
 void build_geom(const RasterInput& in, int t, AnyGeom& g);
 
 /// trunc(a / b) as a double (rounding towards zero, as mpq_get_d), for 0 <= a <= b, b > 0.
-double ratio_to_double(const Int128& a, const Int128& b);
+double ratio_to_double(const Wide& a, const Wide& b);
 double ratio_to_double(const mpz_class& a, const mpz_class& b);
 
 }  // namespace hexquant::extract_detail

@@ -135,22 +135,32 @@ TEST(Extract, LargeCoordinatesAndDenominators) {
   std::sort(a.begin(), a.end(), less);
   std::sort(b.begin(), b.end(), less);
   EXPECT_TRUE(a == b);
-  // Huge denominators (3^30 > 2^36) need the GMP path: interior vertices off the grid planes
-  // moved by multiples of 3^-30.
-  std::vector<Vec3Q> chart = base.chart;
-  const Rational eps(1, mpz_class("205891132094649"));  // 3^30
-  for (auto& u : chart) {
-    bool all_half = true;
-    for (int c = 0; c < 3; ++c) all_half = all_half && u[c].get_den() == 2;
-    if (all_half)
-      for (int c = 0; c < 3; ++c) u[c] += (c + 1) * eps;
+  // Huge denominators need the GMP path: interior vertices off the grid planes moved by
+  // multiples of 3^-30 (> 2^36: GMP for the piece extractor) or 3^-42 (> 2^60: GMP for the
+  // raster extractor too). Both extractors give the same mesh.
+  for (const char* den : {"205891132094649", "109418989131512359209"}) {  // 3^30, 3^42
+    std::vector<Vec3Q> chart = base.chart;
+    const Rational eps(1, mpz_class(den));
+    for (auto& u : chart) {
+      bool all_half = true;
+      for (int c = 0; c < 3; ++c) all_half = all_half && u[c].get_den() == 2;
+      if (all_half)
+        for (int c = 0; c < 3; ++c) u[c] += (c + 1) * eps;
+    }
+    auto pm = make_param_mesh(base.mesh.positions(), base.mesh.tets(), chart);
+    ASSERT_TRUE(pm.ok());
+    const ParamAnalysis pa = analyze(*pm);
+    for (ExtractMethod method : {ExtractMethod::Pieces, ExtractMethod::Raster}) {
+      ExtractOptions o;
+      o.method = method;
+      auto r = extract_hex_mesh(*pm, pa, o);
+      ASSERT_TRUE(r.ok());
+      const bool gmp_expected = method == ExtractMethod::Pieces || den[0] == '1';
+      EXPECT_EQ(r->stats.exact_fallback_tets > 0, gmp_expected) << den << " " << to_string(method);
+      EXPECT_EQ(r->mesh.n_hexes(), 4);
+      expect_all_checks_pass(check_hex_mesh(r->mesh, map_reference(*pm, pa)));
+    }
   }
-  auto pm = make_param_mesh(base.mesh.positions(), base.mesh.tets(), chart);
-  ASSERT_TRUE(pm.ok());
-  const Extracted fine = run(*pm);
-  EXPECT_GT(fine.result.stats.exact_fallback_tets, 0);
-  EXPECT_EQ(fine.result.mesh.n_hexes(), 4);
-  expect_all_checks_pass(fine.report);
 }
 
 TEST(Extract, PrismAroundSingularEdge) {
@@ -271,7 +281,8 @@ TEST(Extract, RandomDefectsNeverBreakIt) {
       for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(p[c]));
     const HexMeshReport rep = check_hex_mesh(r->mesh, map_reference(*pm, pa));
     EXPECT_TRUE(rep.find("hex_cells")->pass || r->mesh.hexes.empty());
-    if (pa.inverted_tets == 0 && pa.degenerate_tets == 0 && check_integer_grid_map(*pm, pa).grid_ok()) {
+    if (pa.inverted_tets == 0 && pa.degenerate_tets == 0 &&
+        check_integer_grid_map(*pm, pa).grid_ok()) {
       EXPECT_TRUE(rep.valid_mesh) << "trial " << trial;
     }
   }
@@ -280,8 +291,8 @@ TEST(Extract, RandomDefectsNeverBreakIt) {
 }
 
 TEST(IgmCheck, AcceptsIntegerGridMaps) {
-  for (const ParamMesh& pm : {test::kuhn_box(2, 2, 1), test::prism(5, 1, 1),
-                              test::rechart(test::cube5(2), 3)}) {
+  for (const ParamMesh& pm :
+       {test::kuhn_box(2, 2, 1), test::prism(5, 1, 1), test::rechart(test::cube5(2), 3)}) {
     const IgmCheck c = check_integer_grid_map(pm, analyze(pm));
     EXPECT_TRUE(c.grid_ok()) << c.grid_reason;
   }
