@@ -33,6 +33,7 @@ hexquant_add_test(mc SOURCES mc/test_mc_synthetic.cpp mc/test_mc_validator.cpp m
 hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.cpp
   extract/test_writers.cpp extract/test_extract_data.cpp extract/igm_builders.cpp
   extract/mesh_readers.cpp extract/test_raster.cpp extract/mesh_compare.cpp
+  extract/test_checks.cpp extract/reference_checks.cpp
   DEPS hexquant::extract hexquant::param)
 hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp seamless/test_cli_auto_sanitize.cpp
