@@ -8,7 +8,8 @@
 namespace hexquant::extract_detail {
 
 double point_triangle_distance2(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c) {
-  // Closest point by Voronoi regions of the triangle (Ericson, Real-Time Collision Detection 5.1.5).
+  // Closest point by Voronoi regions of the triangle (Ericson, Real-Time Collision
+  // Detection 5.1.5).
   const Vec3d ab = b - a, ac = c - a, ap = p - a;
   auto d2 = [&](const Vec3d& q) { return dot(p - q, p - q); };
   const double d1 = dot(ab, ap), e1 = dot(ac, ap);
@@ -69,7 +70,9 @@ int TriangleTree::build(int begin, int end) {
   for (int j = 1; j < 3; ++j)
     if (hi[j] - lo[j] > hi[axis] - lo[axis]) axis = j;
   const int mid = (begin + end) / 2;
-  auto centre = [axis](const std::array<Vec3d, 3>& t) { return t[0][axis] + t[1][axis] + t[2][axis]; };
+  auto centre = [axis](const std::array<Vec3d, 3>& t) {
+    return t[0][axis] + t[1][axis] + t[2][axis];
+  };
   std::nth_element(tris_.begin() + begin, tris_.begin() + mid, tris_.begin() + end,
                    [&](const auto& a, const auto& b) { return centre(a) < centre(b); });
   const int l = build(begin, mid);

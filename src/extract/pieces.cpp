@@ -105,8 +105,8 @@ int local_edge(int a, int b) {
 /// Names the grid point c (chart of t) lying in the relative interior of the simplex of t given
 /// by its local vertices `verts` (1 to 4 of them). Returns false if the canonical chart is not
 /// reachable by integer transitions (only for maps that are not integer-grid maps).
-bool make_key(const Context& cx, int t, std::span<const int> verts, const Vec3i& c,
-              VertexKey& key, bool& on_boundary) {
+bool make_key(const Context& cx, int t, std::span<const int> verts, const Vec3i& c, VertexKey& key,
+              bool& on_boundary) {
   const TetMesh& m = cx.m;
   key = VertexKey{};
   switch (verts.size()) {
@@ -161,7 +161,6 @@ Vec3d pre_image(const TetMesh& m, int t, const std::array<Int, 4>& f, const Int&
   }
   return x;
 }
-
 
 /// Bounding box of the unit cubes that can meet the open tet: [lo, hi] per axis.
 template <class Int>
@@ -310,8 +309,8 @@ void merge_degenerate(const Context& cx, int t, const ScaledTet<Int>& st, Pieces
         auto add = [&](std::initializer_list<int> verts) {
           VertexKey key;
           bool boundary = false;
-          if (make_key(cx, t, std::span<const int>(verts.begin(), verts.size()), c + st.offset,
-                       key, boundary))
+          if (make_key(cx, t, std::span<const int>(verts.begin(), verts.size()), c + st.offset, key,
+                       boundary))
             found.push_back(out.nodes.get(key));
         };
         for (int i = 0; i < 4; ++i)

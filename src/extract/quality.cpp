@@ -12,7 +12,9 @@ namespace {
 // Corner (i, j, k) of the local cube -> position in the HexMesh (VTK) order.
 constexpr int kVtk[2][2][2] = {{{0, 4}, {3, 7}}, {{1, 5}, {2, 6}}};  // [i][j][k]
 
-const Vec3d& at(const std::array<Vec3d, 8>& x, int i, int j, int k) { return x[kVtk[i][j][k]]; }
+const Vec3d& at(const std::array<Vec3d, 8>& x, int i, int j, int k) {
+  return x[kVtk[i][j][k]];
+}
 
 // Normalized determinant of three columns; -1 (flagged as worst) if a column has zero length.
 double normalized_det(const Vec3d& a, const Vec3d& b, const Vec3d& c) {

@@ -219,6 +219,25 @@ bool hex_of(const RasterMap& rm, Walker& w, int t0, std::int64_t rec0, int code0
   const int b0 = (s0[0] < 0 ? 1 : 0) | (s0[1] < 0 ? 2 : 0) | (s0[2] < 0 ? 4 : 0);
   for (auto& x : c) x.tet = -1;
   c[b0] = {t0, rec0, code0, FastTransition{}};
+  // Fast path: the closed cube lies in the closed tet (all 8 corners are grid points of t0 whose
+  // octants towards the cube t0 holds); then the open cube lies in the open tet, one hex.
+  {
+    const RasterRecord& r0 = rm.recs[rec0];
+    const Vec3i lo{r0.x + std::min<std::int64_t>(s0[0], 0), r0.y + std::min<std::int64_t>(s0[1], 0),
+                   r0.z + std::min<std::int64_t>(s0[2], 0)};
+    bool inside = true;
+    for (int b = 0; b < 8 && inside; ++b) {
+      if (b == b0) continue;
+      const std::int64_t k = rm.find(t0, lo + Vec3i{b & 1, (b >> 1) & 1, (b >> 2) & 1});
+      const int code = ((b & 1) ? 0 : 1) | ((b & 2) ? 0 : 2) | ((b & 4) ? 0 : 4);
+      inside = k >= 0 && ((rm.recs[k].held >> code) & 1u);
+      if (inside) c[b] = {t0, k, code, FastTransition{}};
+    }
+    if (!inside) {
+      for (int b = 0; b < 8; ++b)
+        if (b != b0) c[b].tet = -1;
+    }
+  }
   int queue[8], head = 0, tail = 0;
   queue[tail++] = b0;
   while (head < tail) {

@@ -220,7 +220,7 @@ double ratio_to_double(const Wide& a, const Wide& b) {
   const long double r = approx(a) / approx(b);
   int e = 0;
   const long double f = std::frexp(r, &e);
-  const auto mant = static_cast<std::uint64_t>(std::ldexp(f, 64));
+  const auto mant = static_cast<std::uint64_t>(f * 18446744073709551616.0L);  // f 2^64
   const std::uint64_t low = mant & 2047u;
   if (low >= 32 && low <= 2047 - 32) return std::ldexp(static_cast<double>(mant >> 11), e - 53);
   return ratio_to_double(to_mpz(a), to_mpz(b));

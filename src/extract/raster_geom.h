@@ -49,7 +49,7 @@ inline Wide wide_dot(const std::array<Int128, 3>& n, const std::array<std::int64
   return {hi, static_cast<std::uint64_t>(static_cast<UInt128>(lo))};
 }
 inline long double approx(const Wide& w) {
-  return std::ldexp(static_cast<long double>(w.hi), 64) + static_cast<long double>(w.lo);
+  return static_cast<long double>(w.hi) * 18446744073709551616.0L + static_cast<long double>(w.lo);
 }
 inline long double approx(const mpz_class& x) {
   return x.get_d();

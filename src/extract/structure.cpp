@@ -134,13 +134,22 @@ struct VertexRange {
 };
 
 /// Quads and duplicate hexes whose smallest vertex is v.
-void quads_at(const HexMesh& hm, const VertexStar& star, int v, VertexRange& out) {
-  struct Rec {
-    Quad key, cycle;
-    int hex;
-  };
-  std::vector<Rec> recs;
+struct QuadRec {
+  Quad key, cycle;
+  int hex;
+};
+struct QuadScratch {
+  std::vector<QuadRec> recs;
   std::vector<std::array<int, 8>> owned;
+};
+
+void quads_at(const HexMesh& hm, const VertexStar& star, int v, VertexRange& out,
+              QuadScratch& scratch) {
+  using Rec = QuadRec;
+  std::vector<Rec>& recs = scratch.recs;
+  std::vector<std::array<int, 8>>& owned = scratch.owned;
+  recs.clear();
+  owned.clear();
   for (std::int64_t k = star.offset[v]; k < star.offset[v + 1]; ++k) {
     const int h = static_cast<int>(star.entry[k] / 8), c = static_cast<int>(star.entry[k] % 8);
     const auto& hex = hm.hexes[h];
@@ -210,7 +219,8 @@ void for_vertex_ranges(int nv, std::vector<VertexRange>& ranges, Body&& body) {
   ranges.assign((nv + kRange - 1) / kRange, VertexRange{});
   tbb::parallel_for(0, static_cast<int>(ranges.size()), [&](int r) {
     const int v1 = std::min(nv, (r + 1) * kRange);
-    for (int v = r * kRange; v < v1; ++v) body(v, ranges[r]);
+    QuadScratch scratch;
+    for (int v = r * kRange; v < v1; ++v) body(v, ranges[r], scratch);
   });
 }
 
@@ -253,7 +263,9 @@ HexMeshReport check_hex_mesh(const HexMesh& hm, const MapReference& ref,
   // (linear, parallel over vertices, merged in vertex order).
   const VertexStar star(hm);
   std::vector<VertexRange> ranges;
-  for_vertex_ranges(nv, ranges, [&](int v, VertexRange& out) { quads_at(hm, star, v, out); });
+  for_vertex_ranges(nv, ranges, [&](int v, VertexRange& out, QuadScratch& scratch) {
+    quads_at(hm, star, v, out, scratch);
+  });
   std::int64_t duplicates = 0, over = 0, misoriented = 0;
   std::vector<Quad> boundary;  // outward cycles
   std::string quad_detail;

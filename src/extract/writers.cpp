@@ -53,7 +53,8 @@ std::string medit(const HexMesh& m) {
 }
 
 std::string vtk(const HexMesh& m) {
-  std::string s = "# vtk DataFile Version 3.0\nhexquant hex mesh\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS ";
+  std::string s =
+      "# vtk DataFile Version 3.0\nhexquant hex mesh\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS ";
   put(s, static_cast<long long>(m.n_vertices()));
   s += " double\n";
   for (const Vec3d& p : m.vertices) {
@@ -177,8 +178,9 @@ std::string ovm(const HexMesh& m) {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
-         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(b)) == a; });
+         std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(), [](char a, char b) {
+           return std::tolower(static_cast<unsigned char>(b)) == a;
+         });
 }
 
 }  // namespace
@@ -187,15 +189,17 @@ Result<HexFormat> hex_format_for(const std::string& path) {
   if (ends_with(path, ".mesh")) return HexFormat::Medit;
   if (ends_with(path, ".vtk")) return HexFormat::Vtk;
   if (ends_with(path, ".ovm")) return HexFormat::Ovm;
-  return make_error(ErrorCode::Usage,
-                    path + ": unknown hex mesh format (use .mesh, .vtk or .ovm)");
+  return make_error(ErrorCode::Usage, path + ": unknown hex mesh format (use .mesh, .vtk or .ovm)");
 }
 
 std::string format_hex_mesh(const HexMesh& m, HexFormat format) {
   switch (format) {
-    case HexFormat::Medit: return medit(m);
-    case HexFormat::Vtk: return vtk(m);
-    case HexFormat::Ovm: return ovm(m);
+    case HexFormat::Medit:
+      return medit(m);
+    case HexFormat::Vtk:
+      return vtk(m);
+    case HexFormat::Ovm:
+      return ovm(m);
   }
   return {};
 }
