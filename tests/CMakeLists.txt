@@ -22,7 +22,7 @@ endfunction()
 
 hexquant_add_test(core SOURCES core/test_rational.cpp core/test_octahedral.cpp
   core/test_predicates.cpp DEPS hexquant::core)
-hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp DEPS hexquant::io hexquant::param)
+hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp io/test_decimal_tokens.cpp DEPS hexquant::io hexquant::param)
 hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
   DEPS hexquant::param)
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)

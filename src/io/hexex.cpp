@@ -2,6 +2,7 @@
 #include "io/hexex.h"
 
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -56,6 +57,83 @@ int split(std::string_view line, std::vector<std::string_view>& tokens) {
   return static_cast<int>(tokens.size());
 }
 
+__extension__ typedef unsigned __int128 UInt128;
+
+void set_mpz_u128(mpz_ptr z, UInt128 v) {
+  const std::uint64_t limbs[2] = {static_cast<std::uint64_t>(v), static_cast<std::uint64_t>(v >> 64)};
+  mpz_import(z, 2, -1, sizeof(std::uint64_t), 0, 0, limbs);
+}
+
+/// Exact value of a short decimal "[-]d[.d][e[-]d]" (at most 38 significant digits, the scaled
+/// numerator and 10^k below 10^38) without building strings or powers in GMP: numerator and
+/// denominator in 128 bits, reduced by their common factors 2 and 5 (the only primes of 10^k),
+/// so the result is canonical, as parse_rational's. False: not such a token (the caller then
+/// uses parse_rational, which also produces the error statuses).
+bool parse_short_decimal(std::string_view t, Rational& out) {
+  std::size_t p = 0;
+  const bool negative = !t.empty() && t[0] == '-';
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) p = 1;
+  UInt128 num = 0;
+  int digits = 0, frac = 0;
+  bool any = false;
+  auto take = [&](bool fraction) {
+    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
+      any = true;
+      if (num == 0 && t[p] == '0') {
+        if (fraction) ++frac;
+        continue;
+      }
+      if (++digits > 38) return false;
+      num = num * 10 + static_cast<unsigned>(t[p] - '0');
+      if (fraction) ++frac;
+    }
+    return true;
+  };
+  if (!take(false)) return false;
+  if (p < t.size() && t[p] == '.') {
+    ++p;
+    if (!take(true)) return false;
+  }
+  if (!any) return false;
+  int exponent = 0;
+  if (p < t.size() && (t[p] == 'e' || t[p] == 'E')) {
+    ++p;
+    bool eneg = false;
+    if (p < t.size() && (t[p] == '-' || t[p] == '+')) eneg = t[p++] == '-';
+    const std::size_t e0 = p;
+    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
+      exponent = exponent * 10 + (t[p] - '0');
+      if (exponent > 1000) return false;
+    }
+    if (p == e0) return false;
+    if (eneg) exponent = -exponent;
+  }
+  if (p != t.size()) return false;
+  int scale = exponent - frac;  // value = num * 10^scale
+  UInt128 den = 1;
+  if (num == 0) scale = 0;
+  for (; scale > 0; --scale) {
+    if (num > (~UInt128(0)) / 20) return false;
+    num *= 10;
+  }
+  for (; scale < 0; ++scale) {
+    if (den > (~UInt128(0)) / 20) return false;
+    den *= 10;
+  }
+  while (den > 1 && (num & 1) == 0 && (den & 1) == 0) {
+    num >>= 1;
+    den >>= 1;
+  }
+  while (den > 1 && num % 5 == 0 && den % 5 == 0) {
+    num /= 5;
+    den /= 5;
+  }
+  set_mpz_u128(out.get_num_mpz_t(), num);
+  if (negative) mpz_neg(out.get_num_mpz_t(), out.get_num_mpz_t());
+  set_mpz_u128(out.get_den_mpz_t(), den);
+  return true;
+}
+
 std::string quote(std::string_view t) {
   std::string s(t.substr(0, 40));
   if (t.size() > 40) s += "...";
@@ -103,7 +181,8 @@ class Parser {
       }
       for (int k = 0; k < 12; ++k) {
         const std::string_view tk = tok_[4 + k];
-        const ParseStatus s = parse_rational(tk, f.params[4 * t + k / 3][k % 3]);
+        Rational& q = f.params[4 * t + k / 3][k % 3];
+        const ParseStatus s = parse_short_decimal(tk, q) ? ParseStatus::Ok : parse_rational(tk, q);
         if (s != ParseStatus::Ok) {
           return fail("tet " + std::to_string(t) + ": parameter " + quote(tk) + ": " +
                       to_string(s));
