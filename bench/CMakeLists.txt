@@ -37,3 +37,7 @@ add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE hexquant::pipeline nlohmann_json::nlohmann_json
   hexquant_flags)
 target_compile_definitions(bench_pipeline PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# bench_scale: every stage's growth over refine levels and hex counts (issue 17).
+add_executable(bench_scale bench_scale.cpp)
+target_link_libraries(bench_scale PRIVATE hexquant::pipeline hexquant::generate TBB::tbb hexquant_flags)
+target_compile_definitions(bench_scale PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
