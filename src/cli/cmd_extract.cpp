@@ -15,6 +15,7 @@ struct ExtractCliOptions {
   bool force = false;
   bool require_positive = false;
   int hausdorff_samples = 3;
+  std::string method = "auto";
 };
 
 int run_extract(const ExtractCliOptions& o) {
@@ -40,6 +41,9 @@ int run_extract(const ExtractCliOptions& o) {
 
   ExtractOptions eo;
   eo.force = o.force;
+  eo.method = o.method == "raster"   ? ExtractMethod::Raster
+              : o.method == "pieces" ? ExtractMethod::Pieces
+                                     : ExtractMethod::Auto;
   eo.logger = log;
   auto ex = extract_hex_mesh(*pm, pa, eo);
   if (!ex) return report_error(ex.error(), o.common);
@@ -52,8 +56,8 @@ int run_extract(const ExtractCliOptions& o) {
   co.hausdorff_samples = o.hausdorff_samples;
   const HexMeshReport rep = check_hex_mesh(ex->mesh, ref, co);
   stage["check"] = sw.seconds();
-  log.info(std::string("checks: ") + (rep.valid_mesh ? "valid" : "INVALID") + ", min scaled Jacobian " +
-           std::to_string(rep.quality.min_sj) + " in " +
+  log.info(std::string("checks: ") + (rep.valid_mesh ? "valid" : "INVALID") +
+           ", min scaled Jacobian " + std::to_string(rep.quality.min_sj) + " in " +
            std::to_string(stage["check"].get<double>()) + " s");
   sw.reset();
 
@@ -114,6 +118,10 @@ void register_extract(CLI::App& app, Commands& commands) {
   cmd->add_flag("--force", o->force,
                 "Extract even if the input is not an integer-grid map, and write the output even "
                 "if it fails a check (the exit code still reports the failure)");
+  cmd->add_option("--method", o->method,
+                  "auto (default): the rasterizing extractor for locally injective maps, the "
+                  "defect-tolerant piece extractor otherwise; raster or pieces: that one only")
+      ->check(CLI::IsMember({"auto", "raster", "pieces"}));
   cmd->add_flag("--require-positive", o->require_positive,
                 "Also fail (exit 1) if a hex has a non-positive scaled Jacobian");
   cmd->add_option("--hausdorff-samples", o->hausdorff_samples,
