@@ -32,8 +32,7 @@ Json hex_report_json(const std::string& input, const std::string& output, const 
   j["nonpositive_jacobian_hexes"] = q.nonpositive;
   Json hist = Json::object();
   Json edges = Json::array(), counts = Json::array();
-  for (int b = 0; b <= QualityStats::kBins; ++b)
-    edges.push_back(-1.0 + 2.0 * b / QualityStats::kBins);
+  for (int b = 0; b <= QualityStats::kBins; ++b) edges.push_back(-1.0 + 2.0 * b / QualityStats::kBins);
   for (int c : q.histogram) counts.push_back(c);
   hist["edges"] = edges;
   hist["counts"] = counts;
@@ -62,10 +61,8 @@ Json hex_report_json(const std::string& input, const std::string& output, const 
   in["igm_problem"] = st.igm.grid_reason;
   in["non_integer_translations"] = st.igm.non_integer_transitions;
   in["non_seamless_faces"] = st.igm.non_seamless_faces;
-  in["off_grid_singular_edges"] =
-      st.igm.non_integer_singular_edges + st.igm.unaligned_singular_edges;
-  in["off_grid_boundary_faces"] =
-      st.igm.non_integer_boundary_faces + st.igm.unaligned_boundary_faces;
+  in["off_grid_singular_edges"] = st.igm.non_integer_singular_edges + st.igm.unaligned_singular_edges;
+  in["off_grid_boundary_faces"] = st.igm.non_integer_boundary_faces + st.igm.unaligned_boundary_faces;
   j["input"] = in;
   Json sk = Json::object();
   sk["cells"] = st.cells;
@@ -118,5 +115,6 @@ void print_hex_report(const Json& j) {
   for (auto& [k, v] : j["stage_seconds"].items()) t += (t.empty() ? "" : ", ") + k + " " + v.dump();
   row("seconds", j["seconds"].dump() + " (" + t + ")");
 }
+
 
 }  // namespace hexquant::cli
