@@ -40,7 +40,7 @@ double median(std::vector<double> v) {
 struct Row {
   std::string name, method, same = "-";
   int tets = 0, hexes = 0;
-  double extract_s = 0, extract_cpu = 0, check_cpu = 0, pieces_cpu = 0;
+  double extract_s = 0, extract_cpu = 0, check_cpu = 0, pieces_cpu = 0, igm_check_cpu = 0;
   double min_sj = 0;
   bool valid = false;
 };
@@ -75,6 +75,14 @@ Row measure(const std::string& name, const ParamMesh& pm, int runs, ExtractMetho
     r.method = res->stats.method;
     if (!res->stats.raster_fallback.empty()) r.method += "!";
     mesh = std::move(res->mesh);
+  }
+  {
+    // The Def. 3 check that extract_hex_mesh() runs first (igm/igm.h), for the breakdown.
+    IgmCheckOptions co;
+    co.check_features = false;
+    const double c0 = cpu_seconds();
+    (void)check_integer_grid_map(pm, pa, co);
+    r.igm_check_cpu = cpu_seconds() - c0;
   }
   r.extract_s = median(ex);
   r.extract_cpu = median(excpu);
@@ -204,15 +212,17 @@ int main(int argc, char** argv) {
   std::printf(
       "hex extraction, median of %d runs, %s threads (CPU seconds of the process; wall = "
       "wall clock of the extraction; us/tet and us/hex from CPU; check = full report; "
-      "pieces = the piece extractor's CPU time with --verify; method ! = raster fell back)\n",
+      "pieces = the piece extractor's CPU time with --verify; method ! = raster fell back; "
+              "igmchk = the Def. 3 check included in cpu)\n",
       runs, threads > 0 ? std::to_string(threads).c_str() : "all");
-  std::printf("%-32s %8s %9s %-7s %9s %9s %8s %8s %9s %9s %6s %5s %s\n", "input", "tets", "hexes",
-              "method", "wall", "cpu", "us/tet", "us/hex", "check", "pieces", "minSJ", "valid",
-              "same");
+  std::printf("%-32s %8s %9s %-7s %9s %9s %8s %8s %8s %9s %9s %6s %5s %s\n", "input", "tets",
+              "hexes", "method", "wall", "cpu", "igmchk", "us/tet", "us/hex", "check", "pieces",
+              "minSJ", "valid", "same");
   int same = 0, differ = 0;
   for (const Row& r : rows) {
-    std::printf("%-32s %8d %9d %-7s %9.4f %9.4f %8.2f %8.3f %9.4f %9.4f %6.3f %5s %s\n",
+    std::printf("%-32s %8d %9d %-7s %9.4f %9.4f %8.4f %8.2f %8.3f %9.4f %9.4f %6.3f %5s %s\n",
                 r.name.c_str(), r.tets, r.hexes, r.method.c_str(), r.extract_s, r.extract_cpu,
+                r.igm_check_cpu,
                 1e6 * r.extract_cpu / r.tets, 1e6 * r.extract_cpu / std::max(1, r.hexes),
                 r.check_cpu, r.pieces_cpu, r.min_sj, r.valid ? "yes" : "no", r.same.c_str());
     if (r.same == "yes") ++same;
