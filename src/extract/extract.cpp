@@ -153,6 +153,7 @@ bool extract_by_raster(const ParamMesh& igm, const ParamAnalysis& pa, ExtractRes
   stats.proper_tets = stats.tets;
   stats.exact_fallback_tets = rm.big_tets;
   stats.grid_points = static_cast<std::int64_t>(rm.recs.size());
+  stats.trace_steps = rm.trace_steps;
   stats.cells = static_cast<int>(hexes.size());
   res.mesh.vertices = std::move(rm.positions);
   res.mesh.hexes = std::move(hexes);

@@ -48,6 +48,7 @@ struct RasterMap {
   std::vector<RasterRecord> recs;
   std::vector<Vec3d> positions;  // per hex vertex
   int big_tets = 0;              // tets evaluated with GMP integers
+  std::int64_t trace_steps = 0;  // face crossings of the corner traces
   explicit RasterMap(const ParamMesh& p) : pm(p), m(p.mesh), in(p) {}
 
   FastTransition halfface_tr(int h) const {

@@ -226,12 +226,22 @@ bool hex_of(const RasterMap& rm, Walker& w, int t0, std::int64_t rec0, int code0
     const Vec3i lo{r0.x + std::min<std::int64_t>(s0[0], 0), r0.y + std::min<std::int64_t>(s0[1], 0),
                    r0.z + std::min<std::int64_t>(s0[2], 0)};
     bool inside = true;
-    for (int b = 0; b < 8 && inside; ++b) {
-      if (b == b0) continue;
-      const std::int64_t k = rm.find(t0, lo + Vec3i{b & 1, (b >> 1) & 1, (b >> 2) & 1});
-      const int code = ((b & 1) ? 0 : 1) | ((b & 2) ? 0 : 2) | ((b & 4) ? 0 : 4);
-      inside = k >= 0 && ((rm.recs[k].held >> code) & 1u);
-      if (inside) c[b] = {t0, k, code, FastTransition{}};
+    // Records are in (z, y, x) order: the corner at x + 1 is the next record, if it is present.
+    for (int yz = 0; yz < 8 && inside; yz += 2) {
+      const Vec3i p0 = lo + Vec3i{0, (yz >> 1) & 1, (yz >> 2) & 1};
+      std::int64_t k = rm.find(t0, p0);
+      for (int b = yz; b < yz + 2 && inside; ++b) {
+        if (b == yz + 1) {
+          const std::int64_t next = k + 1;
+          const bool adjacent = k >= 0 && next < rm.rec_begin[t0 + 1] &&
+                                rm.recs[next].x == p0[0] + 1 && rm.recs[next].y == p0[1] &&
+                                rm.recs[next].z == p0[2];
+          k = adjacent ? next : -1;
+        }
+        const int code = ((b & 1) ? 0 : 1) | ((b & 2) ? 0 : 2) | ((b & 4) ? 0 : 4);
+        inside = k >= 0 && ((rm.recs[k].held >> code) & 1u);
+        if (inside && b != b0) c[b] = {t0, k, code, FastTransition{}};
+      }
     }
     if (!inside) {
       for (int b = 0; b < 8; ++b)
@@ -313,6 +323,7 @@ bool assemble_hexes(RasterMap& rm, std::vector<std::array<int, 8>>& hexes, std::
       }
     }
   });
+  for (const Walker& w : walkers) rm.trace_steps += w.steps;
   if (failed) {
     reason = "a corner could not be traced to its neighbour in the cube";
     return false;
