@@ -15,10 +15,13 @@ hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp
   mc/vtk.cpp DEPS hexquant::param)
 hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamless/edges.cpp
   seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp DEPS hexquant::param)
+hexquant_add_stage(untangle
+  SOURCES untangle/untangle.cpp untangle/energy.cpp untangle/assembly.cpp untangle/spd_solver.cpp
+  DEPS hexquant::core Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(igm
   SOURCES igm/igm.cpp igm/cut_mesh.cpp igm/elimination.cpp igm/system.cpp igm/numeric.cpp
     igm/barrier.cpp igm/check.cpp igm/constraints.cpp
-  DEPS hexquant::param Eigen3::Eigen hexquant_cholmod TBB::tbb)
+  DEPS hexquant::param hexquant::untangle Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
   DEPS hexquant::igm)

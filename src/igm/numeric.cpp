@@ -4,7 +4,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
@@ -133,27 +132,6 @@ std::vector<double> ReducedMap::expand(const std::vector<double>& y) const {
 }
 
 // ---------------------------------------------------------------------------------------------
-
-struct SpdSolver::Impl {
-  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> llt;
-  bool analyzed = false;
-};
-
-SpdSolver::SpdSolver() : impl_(std::make_unique<Impl>()) {}
-SpdSolver::~SpdSolver() = default;
-
-bool SpdSolver::factorize(const SpMat& a, bool new_pattern) {
-  if (new_pattern || !impl_->analyzed) {
-    impl_->llt.analyzePattern(a);
-    impl_->analyzed = true;
-  }
-  impl_->llt.factorize(a);
-  return impl_->llt.info() == Eigen::Success;
-}
-
-Eigen::VectorXd SpdSolver::solve(const Eigen::VectorXd& b) const {
-  return impl_->llt.solve(b);
-}
 
 // ---------------------------------------------------------------------------------------------
 
@@ -296,8 +274,8 @@ bool QuadraticProblem::solve(const std::vector<char>& held, const std::vector<do
   held_system(held, value);
   if (!solver_.factorize(a_, !analyzed_)) return false;
   analyzed_ = true;
-  const Eigen::VectorXd sol = solver_.solve(rhs_);
-  if (!sol.allFinite()) return false;
+  Eigen::VectorXd sol;
+  if (!solver_.solve(rhs_, sol)) return false;
   y.assign(sol.data(), sol.data() + sol.size());
   return true;
 }
@@ -335,10 +313,7 @@ Eigen::Matrix3d relative_jacobian(const TetData& data, int t, const std::vector<
   return j;
 }
 
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<double> relative_dets(const TetData& data, const std::vector<double>& x) {
   std::vector<double> dets(data.n_tets());

@@ -14,6 +14,7 @@
 #include "core/log.h"
 #include "igm/igm.h"
 #include "igm/system.h"
+#include "untangle/untangle.h"
 
 namespace hexquant::igm {
 
@@ -86,21 +87,6 @@ class ReducedAssembler {
   Eigen::VectorXd g_;
   std::vector<int> slot_;       // value index per (tet, a, b, term pair), in assembly order
   std::vector<int> diag_slot_;  // value index of each diagonal entry
-};
-
-/// Sparse symmetric positive definite solves with CHOLMOD (supernodal LL^T); the symbolic
-/// analysis is done once per pattern.
-class SpdSolver {
- public:
-  SpdSolver();
-  ~SpdSolver();
-  /// Factorizes A (same pattern as the previous call unless `new_pattern`). False on failure.
-  bool factorize(const SpMat& a, bool new_pattern);
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
 };
 
 /// Weighted quadratic energy sum_t w_t vol_t ||J_t - M_t||^2 in the active variables, plus a
