@@ -3,7 +3,7 @@ hexquant_add_stage(core
   SOURCES core/rational.cpp core/octahedral.cpp core/predicates.cpp core/error.cpp core/log.cpp
   DEPS PkgConfig::GMPXX)
 hexquant_add_stage(mesh SOURCES mesh/tet_mesh.cpp DEPS hexquant::core)
-hexquant_add_stage(io SOURCES io/hexex.cpp DEPS hexquant::core)
+hexquant_add_stage(io SOURCES io/hexex.cpp io/hex_mesh_io.cpp io/hex_mesh_write.cpp DEPS hexquant::core)
 hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
   DEPS hexquant::mesh hexquant::io)
 hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp generate/polycube.cpp
@@ -15,12 +15,15 @@ hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp
   mc/vtk.cpp DEPS hexquant::param)
 hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamless/edges.cpp
   seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp DEPS hexquant::param)
+hexquant_add_stage(untangle
+  SOURCES untangle/untangle.cpp untangle/energy.cpp untangle/assembly.cpp untangle/spd_solver.cpp
+  DEPS hexquant::core Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(igm
   SOURCES igm/igm.cpp igm/cut_mesh.cpp igm/elimination.cpp igm/system.cpp igm/numeric.cpp
     igm/barrier.cpp igm/check.cpp igm/constraints.cpp
-  DEPS hexquant::param Eigen3::Eigen hexquant_cholmod TBB::tbb)
+  DEPS hexquant::param hexquant::untangle Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
-  extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
+  extract/pieces.cpp extract/structure.cpp extract/distance.cpp
   extract/raster_geom.cpp extract/raster.cpp extract/raster_cells.cpp
   DEPS hexquant::igm TBB::tbb)
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp

@@ -22,7 +22,8 @@ endfunction()
 
 hexquant_add_test(core SOURCES core/test_rational.cpp core/test_octahedral.cpp
   core/test_predicates.cpp DEPS hexquant::core)
-hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp io/test_decimal_tokens.cpp DEPS hexquant::io hexquant::param)
+hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp io/test_hex_mesh_io.cpp
+  io/test_decimal_tokens.cpp DEPS hexquant::io hexquant::param)
 hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
   DEPS hexquant::param)
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
@@ -42,7 +43,8 @@ hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp trace/te
   trace/test_mc_trace_cli.cpp DEPS hexquant::trace hexquant::generate hexquant::quantize hexquant::io)
 hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/test_quantize.cpp
   DEPS hexquant::quantize hexquant::generate)
+hexquant_add_test(untangle SOURCES untangle/test_untangle.cpp DEPS hexquant::untangle hexquant::core)
 hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/test_elimination.cpp
-  igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp DEPS hexquant::igm)
+  igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp igm/test_single_cube.cpp DEPS hexquant::igm)
 hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
   pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)

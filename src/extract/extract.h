@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Stage: hex mesh extraction from an integer-grid map (the pre-image of the integer grid, in the
 // spirit of HexEx, Lyon et al. 2016; see ../shared/docs/hexex.md), the quality and validity report
-// of a hex mesh, and the hex mesh writers (.mesh, .vtk, .ovm; ../shared/docs/formats.md).
+// of a hex mesh. HexMesh is mesh/hex_mesh.h; its readers and writers are io/hex_mesh_io.h.
 //
 // Requires: a ParamMesh whose map is an integer-grid map (every transition has an integer
 //   translation, singular edges lie on integer grid lines, boundary faces on integer planes), and
@@ -22,19 +22,11 @@
 #include "core/log.h"
 #include "core/rational.h"
 #include "igm/igm.h"
+#include "io/hex_mesh_io.h"
+#include "mesh/hex_mesh.h"
 #include "param/param.h"
 
 namespace hexquant {
-
-/// A pure hexahedral mesh. Corner order of every hex is the VTK/MEDIT/HexaLab order of local cube
-/// coordinates (000, 100, 110, 010, 001, 101, 111, 011): corners 0-1-2-3 form a face whose
-/// right-hand normal points towards 4-5-6-7, and corner i+4 is adjacent to corner i.
-struct HexMesh {
-  std::vector<Vec3d> vertices;
-  std::vector<std::array<int, 8>> hexes;
-  int n_vertices() const { return static_cast<int>(vertices.size()); }
-  int n_hexes() const { return static_cast<int>(hexes.size()); }
-};
 
 // ---------------------------------------------------------------------------------------------
 // Integer-grid-map validation
@@ -66,25 +58,25 @@ struct ExtractOptions {
 /// zero in every skipped_* / defective_* / merged_* field.
 struct ExtractStats {
   int tets = 0, proper_tets = 0, inverted_tets = 0, degenerate_tets = 0;
-  int oversized_tets = 0;                 // skipped because of max_cubes_per_tet
-  int exact_fallback_tets = 0;            // tets evaluated with GMP integers (coordinates too large
-                                          // for the exact 128-bit path)
-  std::int64_t pieces = 0;                // (tet, unit cube) pairs with overlapping interiors
-  int cells = 0;                          // connected pre-images of open unit cubes
-  int hexes = 0;                          // emitted cells
-  int skipped_cells_near_inverted = 0;    // cells whose closure touches an inverted tet
-  int skipped_cells_open = 0;             // cells running into the boundary, a non-seamless or
-                                          // non-integer face, or out of a degenerate cluster
-  int skipped_cells_inconsistent = 0;     // multi-sheeted cells, corner conflicts, missing corners
+  int oversized_tets = 0;             // skipped because of max_cubes_per_tet
+  int exact_fallback_tets = 0;        // tets evaluated with GMP integers (coordinates too large
+                                      // for the exact 128-bit path)
+  std::int64_t pieces = 0;            // (tet, unit cube) pairs with overlapping interiors
+  int cells = 0;                      // connected pre-images of open unit cubes
+  int hexes = 0;                      // emitted cells
+  int skipped_cells_near_inverted = 0;  // cells whose closure touches an inverted tet
+  int skipped_cells_open = 0;         // cells running into the boundary, a non-seamless or
+                                      // non-integer face, or out of a degenerate cluster
+  int skipped_cells_inconsistent = 0; // multi-sheeted cells, corner conflicts, missing corners
   int skipped_cells_repeated_vertex = 0;  // cells whose 8 corners are not distinct
-  int merged_vertices = 0;                // grid points merged across degenerate tets
-  int bridged_degenerate_faces = 0;       // face crossings routed through degenerate tets
+  int merged_vertices = 0;            // grid points merged across degenerate tets
+  int bridged_degenerate_faces = 0;   // face crossings routed through degenerate tets
   int skipped_cells() const {
     return skipped_cells_near_inverted + skipped_cells_open + skipped_cells_inconsistent +
            skipped_cells_repeated_vertex;
   }
-  IgmCheck igm;        // igm/igm.h's Def. 3 check (features not required); also when forced
-  std::string method;  // "raster" or "pieces": the extractor that produced the mesh
+  IgmCheck igm;  // igm/igm.h's Def. 3 check (features not required); also when forced
+  std::string method;            // "raster" or "pieces": the extractor that produced the mesh
   std::string raster_fallback;   // why Auto fell back from raster to pieces (empty if it did not)
   std::int64_t grid_points = 0;  // raster: (tet, grid point) records
   std::int64_t trace_steps = 0;  // raster: face crossings of the corner traces
@@ -123,10 +115,10 @@ std::array<Vec3d, 8> hex_corners(const HexMesh& m, int h);
 
 struct QualityStats {
   static constexpr int kBins = 10;  // histogram of the 8-corner SJ over [-1, 1], bin width 0.2
-  double min_sj = 1, mean_sj = 1;   // Knupp 8-corner (headline)
+  double min_sj = 1, mean_sj = 1;        // Knupp 8-corner (headline)
   double min_sj_centre = 1, mean_sj_centre = 1;  // with the centre sample (Verdict/HexaLab)
-  int negative = 0;                              // hexes with 8-corner SJ < 0
-  int nonpositive = 0;                           // hexes with 8-corner SJ <= 0 (inverted or flat)
+  int negative = 0;     // hexes with 8-corner SJ < 0
+  int nonpositive = 0;  // hexes with 8-corner SJ <= 0 (inverted or flat)
   std::array<int, kBins> histogram{};
 };
 QualityStats hex_quality(const HexMesh& m);
@@ -141,7 +133,7 @@ struct MapReference {
   /// Input singular structure: (boundary?, valence in hexes around the edge) -> total length of
   /// those singular tet edges in grid units (exact). Valence = the edge's quarter turns.
   std::map<std::pair<bool, int>, Rational> singular_length;
-  int undecided_edges = 0;  // edges whose valence the analysis could not decide
+  int undecided_edges = 0;     // edges whose valence the analysis could not decide
   std::vector<std::array<Vec3d, 3>> boundary_triangles;  // tet mesh boundary, for Hausdorff
 };
 MapReference map_reference(const ParamMesh& pm, const ParamAnalysis& pa);
@@ -153,8 +145,8 @@ struct CheckOptions {
 };
 
 struct StructureCheck {
-  std::string name;  // stable key: hex_cells, quad_faces, closed_boundary, hex_count,
-                     // singular_structure
+  std::string name;    // stable key: hex_cells, quad_faces, closed_boundary, hex_count,
+                       // singular_structure
   bool pass = false;
   std::string detail;  // one line: counts, or the first offending element and why
 };
@@ -179,16 +171,7 @@ struct HexMeshReport {
 HexMeshReport check_hex_mesh(const HexMesh& m, const MapReference& ref,
                              const CheckOptions& options = {});
 
-// ---------------------------------------------------------------------------------------------
-// Writers
-
-enum class HexFormat { Medit, Vtk, Ovm };
-/// Format from the file extension (.mesh, .vtk, .ovm); Usage error otherwise.
-Result<HexFormat> hex_format_for(const std::string& path);
-/// File content: MEDIT .mesh (hex-only, 1-based), VTK legacy ASCII (VTK_HEXAHEDRON, one hex per
-/// line), OpenVolumeMesh ASCII (half-face normals pointing into the cell).
-std::string format_hex_mesh(const HexMesh& m, HexFormat format);
-/// Writes atomically, format chosen by extension.
-Result<bool> write_hex_mesh(const std::string& path, const HexMesh& m);
+// The hex mesh writers (HexFormat, hex_format_for, format_hex_mesh, write_hex_mesh) are in
+// io/hex_mesh_io.h, included above.
 
 }  // namespace hexquant
