@@ -14,10 +14,12 @@
 //     and out, their ratio, K, min/mean scaled Jacobian in and out, whether the singular graph
 //     was kept, validity, Hausdorff distance (relative to the bbox diagonal) and wall seconds.
 //
-// Wall seconds on the shared machine are noisy (compare ratios). Nothing is asserted.
+// Wall seconds on the shared machine are noisy; cpu = the process's CPU seconds for the row
+// (prepare + requantize, all threads), the number to compare across runs. Nothing is asserted.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -126,14 +128,15 @@ Result<HexMeshFile> pipeline_mesh(const std::string& file, const Args& a, const 
 void header() {
   std::printf(
       "%-30s | %6s %5s | %5s %3s %5s | %6s %5s | %6s | %-13s | %-13s | %4s %4s %5s | %8s | %7s "
-      "%7s\n",
+      "%7s %7s\n",
       "input", "hexes", "blks", "s", "K", "q", "hexes", "blks", "out/in", "minSJ in>out",
-      "meanSJ in>out", "neg", "kept", "valid", "haus_rel", "t_prep", "t_pipe");
+      "meanSJ in>out", "neg", "kept", "valid", "haus_rel", "t_prep", "t_pipe", "cpu");
 }
 
 Json run_one(const std::string& name, const HexMeshFile& f, const Args& a, const Logger& log) {
   Json j = Json::object();
   j["input"] = name;
+  const std::clock_t cpu0 = std::clock();
   auto in = prepare_hex_mesh(f.mesh, HexLocator{f.source, f.hex_lines});
   if (!in) {
     j["error"] = in.error().message;
@@ -160,6 +163,7 @@ Json run_one(const std::string& name, const HexMeshFile& f, const Args& a, const
   for (const auto& s : r->stages)
     if (s.name == "pipeline") t_pipe = s.seconds;
   const double haus = r->pipeline.mesh_report ? r->pipeline.mesh_report->hausdorff_relative : 0;
+  const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   char minsj[32], meansj[32];
   std::snprintf(minsj, sizeof minsj, "%.3f>%.3f", si.quality.min_sj,
                 have_out ? so.quality.min_sj : std::nan(""));
@@ -167,11 +171,11 @@ Json run_one(const std::string& name, const HexMeshFile& f, const Args& a, const
                 have_out ? so.quality.mean_sj : std::nan(""));
   std::printf(
       "%-30s | %6d %5d | %5.2f %3d %5lld | %6d %5d | %6.3f | %-13s | %-13s | %4d %4s %5s | %8.1e | "
-      "%7.1f %7.1f%s%s\n",
+      "%7.1f %7.1f %7.1f%s%s\n",
       short_name(name).c_str(), si.hexes, si.blocks, r->pipeline.scale, r->pipeline.density,
       static_cast<long long>(r->pipeline.quantized_hexes()), so.hexes, so.blocks, ratio, minsj,
       meansj, have_out ? so.quality.negative : -1, r->singularities_kept ? "yes" : "NO",
-      r->ok() ? "yes" : "NO", haus, t_prep, t_pipe,
+      r->ok() ? "yes" : "NO", haus, t_prep, t_pipe, cpu,
       r->ok() ? "" : "  failed: ", r->ok() ? "" : (r->failed_stage + ": " + r->verdict).c_str());
   std::fflush(stdout);
   j["hexes_in"] = si.hexes;
@@ -194,6 +198,7 @@ Json run_one(const std::string& name, const HexMeshFile& f, const Args& a, const
   j["hausdorff_relative"] = haus;
   j["seconds_prepare"] = t_prep;
   j["seconds_pipeline"] = t_pipe;
+  j["cpu_seconds"] = cpu;
   Json st = Json::object();
   for (const auto& s : r->pipeline.stages) st[s.name] = s.seconds;
   j["pipeline_stages"] = st;
