@@ -13,8 +13,9 @@ struct InvariantDerivatives {
   double f2, f3, f23, f33;  // f_22 = 0
 };
 
-InvariantDerivatives invariant_derivatives(double i2, double d, double eps, double theta) {
-  const Chi c = chi(d, eps);
+InvariantDerivatives invariant_derivatives(double i2, double d, double eps, double theta,
+                                           double delta) {
+  const Chi c = chi(d - delta, eps);
   const double c23 = std::cbrt(c.v * c.v);  // chi^(2/3)
   const double c53 = c23 * c.v;             // chi^(5/3)
   InvariantDerivatives r;
@@ -59,17 +60,17 @@ Chi chi(double d, double eps) {
   return c;
 }
 
-double f_eps(const Eigen::Matrix3d& j, double eps, double theta) {
+double f_eps(const Eigen::Matrix3d& j, double eps, double theta, double delta) {
   const double d = j.determinant();
-  const Chi c = chi(d, eps);
+  const Chi c = chi(d - delta, eps);
   return (1 - theta) * j.squaredNorm() / std::cbrt(c.v * c.v) + theta * (d * d + 1) / c.v;
 }
 
-void f_eps_derivatives(const Eigen::Matrix3d& j, double eps, double theta, Vec9& grad,
+void f_eps_derivatives(const Eigen::Matrix3d& j, double eps, double theta, double delta, Vec9& grad,
                        ProjectedHessian& hess) {
   const double d = j.determinant();
   const double i2 = j.squaredNorm();
-  const InvariantDerivatives f = invariant_derivatives(i2, d, eps, theta);
+  const InvariantDerivatives f = invariant_derivatives(i2, d, eps, theta, delta);
   grad = vec(2 * f.f2 * j + f.f3 * cofactor(j));
 
   // Signed SVD: U, V rotations, the sign of det J carried by s[2].
@@ -111,12 +112,12 @@ void f_eps_derivatives(const Eigen::Matrix3d& j, double eps, double theta, Vec9&
     hess.mode[m] = u * es.eigenvectors().col(c).asDiagonal() * v.transpose();
     hess.lambda[m++] = es.eigenvalues()[c];
   }
-  for (double& l : hess.lambda) l = std::isfinite(l) ? std::max(l, 0.0) : 0.0;
+  for (double& l : hess.lambda) l = std::isfinite(l) ? std::fabs(l) : 0.0;
 }
 
-Mat9 f_eps_hessian(const Eigen::Matrix3d& j, double eps, double theta) {
+Mat9 f_eps_hessian(const Eigen::Matrix3d& j, double eps, double theta, double delta) {
   const double d = j.determinant();
-  const InvariantDerivatives f = invariant_derivatives(j.squaredNorm(), d, eps, theta);
+  const InvariantDerivatives f = invariant_derivatives(j.squaredNorm(), d, eps, theta, delta);
   const Vec9 g2 = 2 * vec(j), g3 = vec(cofactor(j));
   // Hessian of det: d2 det / dJ_ra dJ_sb = e(r,s,t) e(a,b,c) J_tc.
   Mat9 hd = Mat9::Zero();

@@ -18,11 +18,15 @@ struct Chi {
 };
 Chi chi(double d, double eps);
 
-/// f_eps(J) = (1 - theta) ||J||^2 / chi^(2/3) + theta (D^2 + 1) / chi, D = det J.
-double f_eps(const Eigen::Matrix3d& j, double eps, double theta);
+/// f_eps(J) = (1 - theta) ||J||^2 / chi^(2/3) + theta (D^2 + 1) / chi, D = det J, with
+/// chi = chi(D - delta, eps): the barrier sits at D = delta (delta = 0 is the paper's energy; a
+/// small positive delta makes "positive" mean D > delta, the margin the exact check needs).
+double f_eps(const Eigen::Matrix3d& j, double eps, double theta, double delta = 0);
 
 /// Gradient (vec index 3k + l <-> J(k, l)) and the eigen-system of the Hessian of f_eps at J with
-/// negative eigenvalues clamped to 0: hessian+ = sum_m lambda[m] vec(mode[m]) vec(mode[m])^T,
+/// negative eigenvalues replaced by their absolute values (the "abs" projection: clamping to 0
+/// gives near-singular systems and tiny Newton steps around inverted simplices):
+/// hessian+ = sum_m lambda[m] vec(mode[m]) vec(mode[m])^T,
 /// modes orthonormal. Analytic (Smith, de Goes, Kim 2019): f_eps depends on J only through
 /// I2 = ||J||^2 and I3 = det J, so with the signed SVD J = U diag(s) V^T the twist modes
 /// U (e_i e_j^T - e_j e_i^T) V^T / sqrt 2 have eigenvalue 2 f_2 + f_3 s_k, the flip modes (with +)
@@ -31,10 +35,10 @@ struct ProjectedHessian {
   std::array<Eigen::Matrix3d, 9> mode;
   std::array<double, 9> lambda;
 };
-void f_eps_derivatives(const Eigen::Matrix3d& j, double eps, double theta, Vec9& grad,
+void f_eps_derivatives(const Eigen::Matrix3d& j, double eps, double theta, double delta, Vec9& grad,
                        ProjectedHessian& hess);
 
 /// The full (unprojected) Hessian in J-space, by the chain rule on (I2, I3); for tests.
-Mat9 f_eps_hessian(const Eigen::Matrix3d& j, double eps, double theta);
+Mat9 f_eps_hessian(const Eigen::Matrix3d& j, double eps, double theta, double delta = 0);
 
 }  // namespace hexquant::untangle_detail

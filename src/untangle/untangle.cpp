@@ -70,8 +70,16 @@ namespace {
 
 using namespace untangle_detail;
 
-constexpr double kEpsStart = 1.0;    // in units of the relative det (the target has det 1)
+// eps0 in units of the relative det (the target has det 1). The reference code starts at 1 on a
+// rescaled model; from the inverted quadratic solves of the integer-grid map 1 lets the first
+// round settle into a smooth but folded minimizer, 0.1 keeps the folds penalized from the start
+// (all 38 dev files untangle in 2-4 rounds with 0.1; one stalls with 1).
+constexpr double kEpsStart = 0.1;
 constexpr double kEpsFloor = 1e-10;  // the reference implementation's "untangled" eps
+// Safeguard on the sigma/mu rule: a start far from the barrier's regime (inverted slivers with
+// astronomically large f_eps) makes 1 - E_end / E_start ~ 1 and would shrink eps by orders of
+// magnitude in one round; sigma <= 1/2 lets chi(D_min) shrink by at most half per round.
+constexpr double kSigmaMax = 0.5;
 constexpr double kArmijo = 1e-4;
 
 // Per simplex: B (4x3, row i at 3i) with J = sum_i x_i B_i^T (B_0 = -B_1 - B_2 - B_3).
@@ -155,7 +163,7 @@ Stats evaluate(const SimplexSet& s, const Prepared& p, const std::vector<double>
           const int t = p.active[k];
           const Eigen::Matrix3d j = jacobian(s, p, t, x);
           const double d = j.determinant();
-          st.energy += p.w[t] * f_eps(j, eps, theta);
+          st.energy += p.w[t] * f_eps(j, eps, theta, min_det);
           if (!std::isfinite(d)) {
             st.min_det = -std::numeric_limits<double>::infinity();
             ++st.inverted;
@@ -177,11 +185,11 @@ Stats evaluate(const SimplexSet& s, const Prepared& p, const std::vector<double>
 // The per-simplex gradient and PSD Hessian in the 12 corner coordinates (index 3i + k):
 // with v_m = vec(Q_m B^T) (12-vector), h = w sum_m lambda_m v_m v_m^T and g = w vec(G B^T).
 void local_derivatives(const SimplexSet& s, const Prepared& p, const std::vector<double>& x,
-                       double eps, double theta, int t, Mat12& h, Vec12& g) {
+                       double eps, double theta, double delta, int t, Mat12& h, Vec12& g) {
   const Eigen::Matrix3d j = jacobian(s, p, t, x);
   Vec9 gj;
   ProjectedHessian ph;
-  f_eps_derivatives(j, eps, theta, gj, ph);
+  f_eps_derivatives(j, eps, theta, delta, gj, ph);
   const auto& b = p.b[t];
   const double w = p.w[t];
   for (int i = 0; i < 4; ++i)
@@ -222,7 +230,7 @@ Step newton_step(Run& run, ReducedAssembler& assembler, SpdSolver& solver, bool&
                  std::vector<double>& y, Stats& st, double eps) {
   const double theta = run.opt.theta;
   assembler.assemble([&](int t, Mat12& h, Vec12& g) {
-    local_derivatives(run.s, run.p, run.x, eps, theta, t, h, g);
+    local_derivatives(run.s, run.p, run.x, eps, theta, run.opt.min_det, t, h, g);
   });
   const int n = assembler.n();
   const Eigen::VectorXd& grad = assembler.gradient();
@@ -242,7 +250,9 @@ Step newton_step(Run& run, ReducedAssembler& assembler, SpdSolver& solver, bool&
     return Step::SolverFailed;
   }
   const double slope = grad.dot(dir);
-  if (!(slope < 0) || -slope <= 1e-14 * std::fabs(st.energy)) return Step::Converged;
+  // Newton decrement lambda^2 / 2 = -slope / 2 estimates E - E*: the round's minimum is reached.
+  if (!(slope < 0) || -0.5 * slope <= run.opt.newton_tolerance * std::fabs(st.energy))
+    return Step::Converged;
   const bool keep_positive = st.inverted == 0;
   for (double alpha = 1; alpha > 1e-12; alpha *= 0.5) {
     for (int i = 0; i < n; ++i) run.yt[i] = y[i] + alpha * dir[i];
@@ -263,7 +273,7 @@ Step newton_step(Run& run, ReducedAssembler& assembler, SpdSolver& solver, bool&
 // Garanzha et al. 2021: sigma = max(1 - E_end / E_start, 0.1), mu = (1 - sigma) chi(D_min, eps),
 // eps <- 2 sqrt(mu (mu - D_min)) (so that chi(D_min, eps_new) = mu) if D_min < mu, else tiny.
 double next_eps(double eps, double e_start, double e_end, double d_min) {
-  const double sigma = std::max(1 - e_end / e_start, 0.1);
+  const double sigma = std::min(std::max(1 - e_end / e_start, 0.1), kSigmaMax);
   const double mu = (1 - sigma) * chi(d_min, eps).v;
   if (d_min < mu) return std::max(2 * std::sqrt(mu * (mu - d_min)), kEpsFloor);
   return kEpsFloor;
@@ -381,7 +391,7 @@ UntangleReport untangle(const SimplexSet& simplices, const AffineMap& map, std::
         break;
       }
     }
-    eps = next_eps(eps, e_start, st.energy, st.min_det);
+    eps = next_eps(eps, e_start, st.energy, st.min_det - options.min_det);  // barrier at min_det
     st = evaluate(simplices, run.p, run.x, eps, theta, options.min_det);
   }
   finish_report(run, st);

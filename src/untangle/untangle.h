@@ -70,9 +70,10 @@ struct SimplexSet {
 };
 
 struct UntangleOptions {
-  double theta = 0.5;     // shape/volume balance of f_eps (the reference code's value)
-  int max_outer = 200;    // eps-continuation rounds
-  int newton_steps = 8;   // projected-Newton steps per round (fewer when converged)
+  double theta = 0.5;              // shape/volume balance of f_eps (the reference code's value)
+  int max_outer = 200;             // eps-continuation rounds
+  int newton_steps = 30;           // projected-Newton steps per round at most
+  double newton_tolerance = 1e-6;  // a round ends when the Newton decrement is below this * E
   double min_det = 0;     // "positive" means det J_t > min_det (relative to the target, det 1)
   int stall_rounds = 20;  // rounds without progress while tangled -> give up ("stalled")
   double time_limit_seconds = 60;       // wall-clock budget (0 = none)

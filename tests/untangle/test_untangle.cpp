@@ -34,7 +34,7 @@ TEST(UntangleEnergy, GradientAndHessianMatchFiniteDifferences) {
     const double eps = trial % 2 ? 0.3 : 1e-2;
     Vec9 g;
     ProjectedHessian ph;
-    untangle_detail::f_eps_derivatives(j, eps, 0.5, g, ph);
+    untangle_detail::f_eps_derivatives(j, eps, 0.5, 0.0, g, ph);
     const Mat9 h = untangle_detail::f_eps_hessian(j, eps, 0.5);
     const double step = 1e-6;
     for (int i = 0; i < 9; ++i) {
@@ -47,24 +47,25 @@ TEST(UntangleEnergy, GradientAndHessianMatchFiniteDifferences) {
       EXPECT_NEAR(g[i], fd, 1e-5 * (1 + std::fabs(fd)));
       Vec9 gp, gm;
       ProjectedHessian dummy;
-      untangle_detail::f_eps_derivatives(jp, eps, 0.5, gp, dummy);
-      untangle_detail::f_eps_derivatives(jm, eps, 0.5, gm, dummy);
+      untangle_detail::f_eps_derivatives(jp, eps, 0.5, 0.0, gp, dummy);
+      untangle_detail::f_eps_derivatives(jm, eps, 0.5, 0.0, gm, dummy);
       const Vec9 col = (gp - gm) / (2 * step);
       for (int k = 0; k < 9; ++k) EXPECT_NEAR(h(k, i), col[k], 1e-4 * (1 + h.col(i).norm()));
     }
   }
 }
 
-TEST(UntangleEnergy, AnalyticEigensystemIsTheClampedHessian) {
+TEST(UntangleEnergy, AnalyticEigensystemIsTheAbsProjectedHessian) {
   std::mt19937 rng(2);
   for (int trial = 0; trial < 200; ++trial) {
     Eigen::Matrix3d j = random_matrix(rng, 2.0);
     if (trial % 7 == 0) j = Eigen::Matrix3d::Identity();  // repeated singular values
     if (trial % 11 == 0) j.col(2) = j.col(0);             // singular J
     const double eps = std::pow(10.0, -(trial % 5));
+    const double delta = trial % 3 == 0 ? 1e-3 : 0.0;  // barrier shifted to det = delta
     Vec9 g;
     ProjectedHessian ph;
-    untangle_detail::f_eps_derivatives(j, eps, 0.5, g, ph);
+    untangle_detail::f_eps_derivatives(j, eps, 0.5, delta, g, ph);
     Mat9 analytic = Mat9::Zero();
     for (int m = 0; m < 9; ++m) {
       EXPECT_GE(ph.lambda[m], 0.0);
@@ -73,8 +74,8 @@ TEST(UntangleEnergy, AnalyticEigensystemIsTheClampedHessian) {
       EXPECT_NEAR(v.norm(), 1.0, 1e-9);
       analytic += ph.lambda[m] * v * v.transpose();
     }
-    Eigen::SelfAdjointEigenSolver<Mat9> es(untangle_detail::f_eps_hessian(j, eps, 0.5));
-    Vec9 ev = es.eigenvalues().cwiseMax(0.0);
+    Eigen::SelfAdjointEigenSolver<Mat9> es(untangle_detail::f_eps_hessian(j, eps, 0.5, delta));
+    Vec9 ev = es.eigenvalues().cwiseAbs();  // the abs projection
     const Mat9 numeric = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
     EXPECT_LE((analytic - numeric).norm(), 1e-8 * (1 + numeric.norm())) << "trial " << trial;
   }
