@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
   std::printf("rounding baseline at N = %g (%d repetition%s; times are medians in seconds)\n",
               hexes, repeat, repeat > 1 ? "s" : "");
   std::printf("%-34s %6s %4s %6s %5s %5s %5s %7s %7s %7s %7s %7s %7s%s\n", "file", "tets", "ints",
-              "hexes", "inv0", "inv", "valid", "constr", "round", "stiff", "barrier", "total",
+              "hexes", "inv0", "inv", "valid", "constr", "round", "stiff", "untangle", "total",
               "cpu", coarsest ? "  coarsest valid: hexes (target, evaluations)" : "");
   std::vector<Row> rows;
   for (const fs::path& f : files) {
@@ -256,7 +256,7 @@ int main(int argc, char** argv) {
     std::printf("%-34s %6d %4d %6d %5d %5d %5s %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f",
                 row.name.c_str(), row.tets, row.ints, row.hexes, row.inv_before, row.inv_after,
                 row.valid ? "yes" : "NO", st("constraints"), st("rounding"), st("stiffening"),
-                st("barrier"), median(row.total), median(row.cpu));
+                st("untangle"), median(row.total), median(row.cpu));
     if (coarsest)
       std::printf("  %8.0f (N=%.0f, %d evals)", row.coarsest, row.coarsest_target,
                   row.coarsest_evals);

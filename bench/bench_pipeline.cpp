@@ -147,7 +147,7 @@ PipelineOptions pipeline_options(const Config& c, Quantizer q) {
   o.walls_from_input = !c.traced;
   o.quantize_time_limit = c.time_limit;
   if (c.stiffening >= 0) o.injectivity.stiffening_iterations = c.stiffening;
-  if (c.barrier_iterations >= 0) o.injectivity.barrier_outer_iterations = c.barrier_iterations;
+  if (c.barrier_iterations >= 0) o.injectivity.untangle_rounds = c.barrier_iterations;
   if (c.verbose) o.logger = Logger::stderr_logger(LogLevel::Info);
   return o;
 }

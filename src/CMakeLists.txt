@@ -9,7 +9,8 @@ hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
 hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp generate/polycube.cpp
   generate/refine.cpp DEPS hexquant::param)
 hexquant_add_stage(trace SOURCES trace/refine_mesh.cpp trace/tracer.cpp trace/spawn.cpp
-  trace/blocks.cpp trace/complex.cpp trace/trace.cpp trace/complex_for.cpp DEPS hexquant::mc)
+  trace/blocks.cpp trace/complex.cpp trace/trace.cpp trace/complex_for.cpp
+  trace/local_refine.cpp DEPS hexquant::mc)
 hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp mc/build_patches.cpp
   mc/build_incidence.cpp mc/build_critical.cpp mc/queries.cpp mc/validate.cpp mc/validate_graph.cpp
   mc/vtk.cpp DEPS hexquant::param)
@@ -20,8 +21,8 @@ hexquant_add_stage(untangle
   DEPS hexquant::core Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(igm
   SOURCES igm/igm.cpp igm/cut_mesh.cpp igm/elimination.cpp igm/system.cpp igm/numeric.cpp
-    igm/barrier.cpp igm/check.cpp igm/constraints.cpp
-  DEPS hexquant::param hexquant::untangle Eigen3::Eigen hexquant_cholmod TBB::tbb)
+    igm/freedom.cpp igm/refine.cpp igm/check.cpp igm/constraints.cpp
+  DEPS hexquant::param hexquant::untangle hexquant::trace Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
   DEPS hexquant::igm)

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli/common.h"
+#include "cli/igm_report.h"
 #include "igm/igm.h"
 #include "io/hexex.h"
 #include "param/param.h"
@@ -82,8 +83,8 @@ int run_compute(IgmCliOptions o) {
   const Logger log = o.common.logger();
   const bool qgp = o.quantizer == "qgp";
   if (!o.constraints.empty() && !qgp) {
-    return report_error(
-        make_error(ErrorCode::Usage, "--constraints needs --quantizer qgp"), o.common);
+    return report_error(make_error(ErrorCode::Usage, "--constraints needs --quantizer qgp"),
+                        o.common);
   }
   if (o.constraints.empty() && !(o.hexes > 0) && !(o.scale > 0)) o.scale = 1.0;
   Stopwatch sw;
@@ -91,15 +92,14 @@ int run_compute(IgmCliOptions o) {
   if (!pm) return report_error(pm.error(), o.common);
   Json sanitized;
   ParamAnalysis pa;
-  if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized, &pa); rc != kOk)
-    return rc;
+  if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized, &pa); rc != kOk) return rc;
   if (o.no_sanitize) pa = analyze(*pm);
   const double read_s = sw.seconds();
   double scale = o.scale > 0 ? o.scale : scale_for_hex_count(o.hexes, pa.parametric_volume);
 
   InjectivityOptions inj;
   if (o.stiffening >= 0) inj.stiffening_iterations = o.stiffening;
-  inj.barrier = !o.no_barrier;
+  inj.untangle = !o.no_barrier;
   inj.improve_valid = o.improve;
 
   Result<IgmResult> res = make_error(ErrorCode::StageFailed, "igm: not run");
@@ -183,7 +183,8 @@ int run_compute(IgmCliOptions o) {
   j["mean_det"] = r.mean_det;
   j["energy"] = r.energy;
   j["stiffening_iterations"] = r.stiffening_iterations;
-  j["barrier_iterations"] = r.barrier_iterations;
+  const Json method = igm_method_json(r);
+  for (const auto& [k, v] : method.items()) j[k] = v;
   j["integer_unknowns"] = r.integer_unknowns;
   j["rounding_batches"] = r.rounding_batches;
   j["non_integer_dependents"] = r.non_integer_dependents;
@@ -219,8 +220,13 @@ int run_compute(IgmCliOptions o) {
     row("inverted tets after repair", std::to_string(r.inverted_tets) + " (" +
                                           std::to_string(r.collapsed_tets) +
                                           " collapsed onto a grid plane)");
-    row("stiffening / barrier iters",
-        std::to_string(r.stiffening_iterations) + " / " + std::to_string(r.barrier_iterations));
+    row("method", r.method + " (" + std::to_string(r.tets_added) + " tets added)");
+    row("stiffening iterations", std::to_string(r.stiffening_iterations));
+    row("untangling", r.untangle_ran
+                          ? r.untangle.stop_reason + ", " +
+                                std::to_string(r.untangle.outer_iterations) + " rounds, " +
+                                std::to_string(r.untangle.newton_iterations) + " Newton steps"
+                          : std::string("not needed"));
     row("min / mean det J (normalized)",
         std::to_string(r.min_det) + " / " + std::to_string(r.mean_det));
     row("valid integer-grid map", r.valid_igm ? "yes" : "no (" + r.check.reason + ")");
@@ -264,8 +270,9 @@ void register_igm(CLI::App& app, Commands& commands) {
                   "qgp: quantize the motorcycle complex (or impose the path constraints of "
                   "--constraints); rounding: the baseline (default qgp)")
       ->check(CLI::IsMember({"qgp", "rounding"}));
-  cmd->add_option("--range", o->range,
-                  "qgp: arc length range positive (Z>0), nonnegative (Z>=0) or integer (Z, default)")
+  cmd->add_option(
+         "--range", o->range,
+         "qgp: arc length range positive (Z>0), nonnegative (Z>=0) or integer (Z, default)")
       ->check(CLI::IsMember({"positive", "nonnegative", "integer"}));
   cmd->add_flag("--walls-from-input", o->walls_from_input,
                 "qgp: build the motorcycle complex from the input's walls instead of tracing it");
@@ -278,10 +285,13 @@ void register_igm(CLI::App& app, Commands& commands) {
   cmd->add_option("-o,--output", o->output,
                   "Write the integer-grid map here (.hexex); without -o nothing is written");
   cmd->add_flag("--exact", o->exact, "Write exact rational parameters p/q (default: doubles)");
-  cmd->add_option("--stiffening", o->stiffening, "Stiffening iterations (default 30)")
+  cmd->add_option("--stiffening", o->stiffening,
+                  "Rounding baseline: stiffening iterations (default 30)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--no-barrier", o->no_barrier, "Skip the foldover-free barrier untangling");
-  cmd->add_flag("--improve", o->improve, "Run the barrier also when the map is already injective");
+  cmd->add_flag("--no-untangle,--no-barrier", o->no_barrier,
+                "Skip the foldover-free untangling (Garanzha et al. 2021)");
+  cmd->add_flag("--improve", o->improve,
+                "Run the untangler also when the map is already injective");
   cmd->add_flag("--cg", o->cg,
                 "Rounding: update with conjugate gradients between batches (CoMISo/AlgoHex) "
                 "instead of full re-solves");

@@ -4,6 +4,7 @@
 
 #include "cli/common.h"
 #include "cli/extract_report.h"
+#include "cli/igm_report.h"
 #include "pipeline/pipeline.h"
 
 namespace hexquant::cli {
@@ -127,7 +128,8 @@ int run_mesh(const MeshCliOptions& o) {
     g["min_det"] = ir.min_det;
     g["mean_det"] = ir.mean_det;
     g["stiffening_iterations"] = ir.stiffening_iterations;
-    g["barrier_iterations"] = ir.barrier_iterations;
+    const Json method = igm_method_json(ir);
+    for (const auto& [k, v] : method.items()) g[k] = v;
     j["igm"] = g;
   }
   j["written"] = written;

@@ -7,9 +7,12 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "core/predicates.h"
+#include "igm/freedom.h"
 #include "igm/numeric.h"
+#include "igm/refine.h"
 #include "igm/system.h"
 
 namespace hexquant {
@@ -47,44 +50,6 @@ std::vector<double> reference_z(const IgmSystem& sys) {
   std::vector<double> z(sys.n_free());
   for (int j = 0; j < sys.n_free(); ++j) z[j] = sys.reference[sys.var_of_z[j]];
   return z;
-}
-
-// Solves the weighted quadratic problem with stiffening (§6.1) for a fixed integer assignment;
-// keeps the solution with the fewest inverted tets.
-struct StiffenOutcome {
-  std::vector<double> y;
-  int inverted_first = 0, inverted_best = 0, iterations = 0;
-};
-
-Result<StiffenOutcome> solve_stiffened(const TetData& data, const ReducedMap& map,
-                                       const std::vector<double>& y_ref,
-                                       const InjectivityOptions& opt, const Logger& log) {
-  QuadraticProblem qp(data, map, y_ref);
-  std::vector<double> w(data.n_tets(), 1.0), y, x;
-  StiffenOutcome best;
-  best.inverted_best = std::numeric_limits<int>::max();
-  for (int it = 0; it <= opt.stiffening_iterations; ++it) {
-    qp.assemble(w);
-    if (!qp.solve({}, {}, y)) {
-      if (it == 0)
-        return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
-      break;
-    }
-    map.eval(y, x);
-    const std::vector<double> dets = relative_dets(data, x);
-    const int bad = count_inverted(dets, opt.min_relative_det);
-    if (it == 0) best.inverted_first = bad;
-    if (bad < best.inverted_best) {
-      best.inverted_best = bad;
-      best.y = y;
-    }
-    log.verbose("igm: stiffening iteration " + std::to_string(it) + ": " + std::to_string(bad) +
-                " tets inverted");
-    if (bad == 0 || it == opt.stiffening_iterations) break;
-    stiffen(data, x, dets, opt, w);
-    best.iterations = it + 1;
-  }
-  return best;
 }
 
 // Snaps z to a dyadic grid (so the map is exactly representable in doubles, §5.4), recovers
@@ -182,6 +147,47 @@ Result<IgmResult> finish(const ParamMesh& pm, const IgmSystem& sys, const TetDat
 }  // namespace
 }  // namespace igm
 
+namespace igm {
+namespace {
+
+// One global solve on a fixed mesh: the plain quadratic solve (reparam.md §5), then the
+// untangler from there even when it is inverted (§6.2; no stiffening: the eps-continuation needs
+// no nearly untangled start). Returns the free variables z.
+std::vector<double> solve_global(const IgmSystem& sys, const TetData& data,
+                                 const InjectivityOptions& inj, IgmReport& report, Timer& timer,
+                                 const Logger& log, bool& ok) {
+  const ReducedMap map(sys, {}, {});
+  const std::vector<double> y_ref = map.restrict(reference_z(sys));
+  std::vector<double> y;
+  QuadraticProblem qp(data, map, y_ref);
+  qp.assemble({});
+  ok = qp.solve({}, {}, y);
+  if (!ok) return {};
+  std::vector<double> x;
+  map.eval(y, x);
+  report.inverted_tets_before = count_inverted(relative_dets(data, x), inj.min_relative_det);
+  timer.lap("solve");
+  log.info("igm: " + std::to_string(report.inverted_tets_before) +
+           " tets inverted after the quadratic solve");
+  report.untangle_ran = false;
+  if (inj.untangle && (report.inverted_tets_before > 0 || inj.improve_valid)) {
+    report.untangle = untangle_map(data, map, y, inj, log);
+    report.untangle_ran = true;
+    timer.lap("untangle");
+  }
+  return map.expand(y);
+}
+
+void log_over_constrained(const OverConstrained& oc, const Logger& log) {
+  log.info("igm: over-constrained before solving: " + std::to_string(oc.flat_tets.size()) +
+           " flat tets, " + std::to_string(oc.forced_tets.size()) + " forced tets, " +
+           std::to_string(oc.pinned_edges.size()) + " pinned edges, " +
+           std::to_string(oc.pinned_faces.size()) + " pinned faces");
+}
+
+}  // namespace
+}  // namespace igm
+
 Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnalysis& pa,
                                            const PathConstraintSet& constraints,
                                            const IgmOptions& options) {
@@ -192,52 +198,93 @@ Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnaly
   Timer timer{stages, {}};
   const double scale = options.scale > 0 ? options.scale : constraints.scale;
   const Logger& log = options.logger;
-  auto sys = build_system(pm, pa, Mode::Quantized, &constraints, scale, log);
-  if (!sys) return sys.error();
-  fill_system_stats(*sys, report);
-  {
-    // The independent integer unknowns (free integers under the structural constraints alone):
-    // the same count the baseline rounds, here all fixed by the path constraints.
-    auto structural = build_system(pm, pa, Mode::Rounding, nullptr, scale, Logger());
-    if (structural) {
-      for (int v : structural->var_of_z) report.integer_unknowns += structural->integer_var[v];
-    }
-  }
-  if (sys->max_path_residual > 2.0) {
-    log.info("igm: warning: a path constraint differs from the scaled input by " +
-             std::to_string(sys->max_path_residual) +
-             " grid units (wrong scale, offset chart or transition direction?)");
-  }
-  const TetData data = build_tet_data(pm, *sys);
-  timer.lap("constraints");
-
-  const ReducedMap map(*sys, {}, {});
-  const std::vector<double> y_ref = map.restrict(reference_z(*sys));
-  auto st = solve_stiffened(data, map, y_ref, options.injectivity, log);
-  if (!st) return st.error();
-  timer.lap("solve+stiffening");
-  report.inverted_tets_before = st->inverted_first;
-  report.stiffening_iterations = st->iterations;
-  std::vector<double> y = std::move(st->y);
-  if (options.injectivity.barrier && (st->inverted_best > 0 || options.injectivity.improve_valid)) {
-    const BarrierOutcome b = untangle(data, map, y, options.injectivity, log);
-    report.barrier_iterations = b.iterations;
-    timer.lap("barrier");
-  }
-  log.info("igm: " + std::to_string(report.inverted_tets_before) +
-           " tets inverted after the "
-           "solve, " +
-           std::to_string(st->inverted_best) + " after stiffening");
   report.expected_hexes = constraints.hexes;
-  auto res = finish(pm, *sys, data, map.expand(y), std::move(report), options.check, stages);
-  if (!res) return res;
-  res->report.seconds = total.seconds();
-  // §8.7: the volume is fixed by the constraints; a mismatch means a scale or convention bug.
-  if (constraints.hexes > 0 && res->report.hexes != constraints.hexes) {
-    log.info("igm: warning: the map has " + std::to_string(res->report.hexes) +
-             " hexes but the quantization announced " + std::to_string(constraints.hexes));
+  // The mesh being solved: the input, or the input refined where it leaves no freedom.
+  std::optional<RefinedInput> refined;
+  const ParamMesh* cur = &pm;
+  const ParamAnalysis* cur_pa = &pa;
+  const PathConstraintSet* cur_pcs = &constraints;
+  for (int round = 0;; ++round) {
+    auto sys = build_system(*cur, *cur_pa, Mode::Quantized, cur_pcs, scale, log);
+    if (!sys) return sys.error();
+    fill_system_stats(*sys, report);
+    if (round == 0) {
+      // The independent integer unknowns (free integers under the structural constraints
+      // alone): the same count the baseline rounds, here all fixed by the path constraints.
+      auto structural = build_system(pm, pa, Mode::Rounding, nullptr, scale, Logger());
+      if (structural)
+        for (int v : structural->var_of_z) report.integer_unknowns += structural->integer_var[v];
+      if (sys->max_path_residual > 2.0) {
+        log.info("igm: warning: a path constraint differs from the scaled input by " +
+                 std::to_string(sys->max_path_residual) +
+                 " grid units (wrong scale, offset chart or transition direction?)");
+      }
+    }
+    const bool may_refine = round < options.refinement_rounds;
+    std::vector<int> faces, edges;
+    // Elements no map can make positive are split before solving (exact test on X = P z + q).
+    const OverConstrained oc = find_over_constrained(*cur, *cur_pa, *sys);
+    if (!oc.empty()) {
+      log_over_constrained(oc, log);
+      edges = edges_to_split(*cur, *cur_pa, oc);
+      faces = oc.pinned_faces;
+    }
+    timer.lap("constraints");
+    std::vector<double> z;
+    std::optional<TetData> data;
+    if (faces.empty() && edges.empty()) {
+      data.emplace(build_tet_data(*cur, *sys));
+      bool ok = false;
+      z = solve_global(*sys, *data, options.injectivity, report, timer, log, ok);
+      if (!ok)
+        return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
+      const bool tangled = report.untangle_ran && !report.untangle.untangled;
+      if (!tangled || !may_refine) {
+        auto res = finish(*cur, *sys, *data, std::move(z), report, options.check, stages);
+        if (!res) return res;
+        res->report.tets_added = cur->mesh.n_tets() - pm.mesh.n_tets();
+        res->report.method = res->report.tets_added > 0 ? "refined" : "global";
+        res->report.seconds = total.seconds();
+        // §8.7: the volume is fixed by the constraints; a mismatch means a convention bug.
+        if (constraints.hexes > 0 && res->report.hexes != constraints.hexes) {
+          log.info("igm: warning: the map has " + std::to_string(res->report.hexes) +
+                   " hexes but the quantization announced " + std::to_string(constraints.hexes));
+        }
+        return res;
+      }
+      // The untangler stalled: split around the simplices it could not make positive.
+      freedom_around(*cur, *cur_pa, report.untangle.stalled, faces, edges);
+      log.info("igm: untangling stalled with " + std::to_string(report.untangle.stalled.size()) +
+               " inverted tets: refining around them");
+    } else if (!may_refine) {
+      // Refinement exhausted: solve anyway (the exact check reports what stays inverted).
+      data.emplace(build_tet_data(*cur, *sys));
+      bool ok = false;
+      z = solve_global(*sys, *data, options.injectivity, report, timer, log, ok);
+      if (!ok)
+        return make_error(ErrorCode::StageFailed, "igm: the sparse Cholesky factorization failed");
+      auto res = finish(*cur, *sys, *data, std::move(z), report, options.check, stages);
+      if (!res) return res;
+      res->report.tets_added = cur->mesh.n_tets() - pm.mesh.n_tets();
+      res->report.method = res->report.tets_added > 0 ? "refined" : "global";
+      res->report.seconds = total.seconds();
+      return res;
+    }
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    auto next = refine_input(*cur, *cur_pa, *cur_pcs, faces, edges);
+    if (!next) return next.error();
+    log.info("igm: refinement round " + std::to_string(round + 1) + ": " +
+             std::to_string(next->faces_split) + " faces and " + std::to_string(next->edges_split) +
+             " edges split, " + std::to_string(next->pm.mesh.n_tets()) + " tets");
+    refined = std::move(next).value();
+    cur = &refined->pm;
+    cur_pa = &refined->pa;
+    cur_pcs = &refined->constraints;
+    timer.lap("refine");
   }
-  return res;
 }
 
 Result<IgmResult> compute_rounding_igm(const ParamMesh& pm, const ParamAnalysis& pa,
@@ -340,20 +387,20 @@ Result<IgmResult> compute_rounding_igm(const ParamMesh& pm, const ParamAnalysis&
            std::to_string(report.inverted_tets_before) + " tets inverted after rounding, " +
            std::to_string(best_bad) + " after stiffening");
 
-  // Barrier with every integer fixed.
+  // The untangler with every integer fixed.
   std::vector<char> fixed_z(sys->n_free(), 0);
   std::vector<double> z_full = full.expand(best_y);
   for (int a : ints) {
     fixed_z[full.z_of_active(a)] = 1;
     z_full[full.z_of_active(a)] = best_value[a];
   }
-  if (inj.barrier && (best_bad > 0 || inj.improve_valid)) {
+  if (inj.untangle && (best_bad > 0 || inj.improve_valid)) {
     const ReducedMap cont(*sys, fixed_z, z_full);
     std::vector<double> yc = cont.restrict(z_full);
-    const BarrierOutcome b = untangle(data, cont, yc, inj, log);
-    report.barrier_iterations = b.iterations;
+    report.untangle = untangle_map(data, cont, yc, inj, log);
+    report.untangle_ran = true;
     z_full = cont.expand(yc);
-    timer.lap("barrier");
+    timer.lap("untangle");
   }
   auto res = finish(pm, *sys, data, std::move(z_full), std::move(report), options.check, stages);
   if (res) res->report.seconds = total.seconds();

@@ -13,8 +13,10 @@
 // energy sum_t w_t vol_t ||J_t - s J_t^in||^2 (reparam.md §3.2) subject to the linear constraints,
 // which are eliminated exactly over the rationals (X = P z + q, §5.1), so every constraint holds
 // exactly whatever z is; z is solved in doubles (CHOLMOD) and X recovered exactly (§5.4). Local
-// injectivity: adaptive stiffening (§6.1), then the foldover-free barrier of Garanzha et al. 2021
-// in the reduced variables z (§6.2, projected Newton), then an exact orientation check.
+// injectivity: the plain quadratic solve, then, if tets are inverted, the foldover-free untangler
+// of Garanzha et al. 2021 (src/untangle) in the reduced variables z (§6.2: eps-continuation from
+// the inverted start, projected Newton), then an exact orientation check. The rounding baseline
+// keeps adaptive stiffening (§6.1) before the untangler, as in the paper's comparison (Sec. 7.2).
 #pragma once
 
 #include <cstdint>
@@ -29,6 +31,7 @@
 #include "core/rational.h"
 #include "param/param.h"
 #include "quantize/path_constraint.h"
+#include "untangle/untangle.h"
 
 namespace hexquant {
 
@@ -80,18 +83,20 @@ enum class StiffeningRule {
 };
 
 struct InjectivityOptions {
-  /// Stiffening iterations (paper Sec. 7.2: Jiang et al. 2014 Sec. 6 with the limit raised from
-  /// 5 to 30). 0 disables stiffening (one plain solve).
+  /// Rounding baseline only: stiffening iterations (paper Sec. 7.2: Jiang et al. 2014 Sec. 6 with
+  /// the limit raised from 5 to 30). 0 disables stiffening (one plain solve).
   int stiffening_iterations = 30;
   StiffeningRule rule = StiffeningRule::Multiplicative;
   double stiffening_factor = 4.0;
   double max_weight = 1e8;
-  /// Run the foldover-free barrier (Garanzha et al. 2021) when tets remain inverted.
-  bool barrier = true;
-  /// Also run it on maps that are already injective (quality improvement).
+  /// Run the untangler (Garanzha et al. 2021, src/untangle) when tets remain inverted.
+  bool untangle = true;
+  /// Also run it on maps that are already injective (quality improvement of f_eps).
   bool improve_valid = false;
-  int barrier_outer_iterations = 60;
-  int barrier_newton_steps = 8;  // projected Newton steps per outer iteration
+  int untangle_rounds = 200;       // eps-continuation rounds
+  int newton_steps = 30;           // projected Newton steps per round at most
+  int stall_rounds = 20;           // rounds without progress -> give up
+  double time_limit_seconds = 60;  // untangler budget per call (0 = none)
   /// Target margin: tets count as inverted while det(J_t M_t^-1) <= this (reparam.md §9).
   double min_relative_det = 1e-6;
 };
@@ -100,13 +105,17 @@ struct IgmOptions {
   /// s of the energy target s J^in; 0 = use constraints.scale.
   double scale = 0;
   InjectivityOptions injectivity;
+  /// Local exact refinement (issue 13 item 2): elements the constraints leave no freedom are split
+  /// before solving, and the tets around a stalled inversion after untangling, then the map is
+  /// solved again on the refined mesh; at most this many rounds (0 = the global method only).
+  int refinement_rounds = 3;
   IgmCheckOptions check;
   Logger logger;
 };
 
 /// The classical baseline (reparam.md §7): relaxed seamless map at scale s, greedy incremental
 /// rounding of the integer unknowns with re-solves in between (CoMISo "multiple rounding" batch
-/// rule), stiffening around the whole mixed-integer solve, then the same barrier step.
+/// rule), stiffening around the whole mixed-integer solve, then the same untangler.
 struct RoundingOptions {
   double scale = 1.0;
   /// Batch rule: take unrounded integers by increasing residue |x - round(x)| while the sum of
@@ -152,7 +161,13 @@ struct IgmReport {
   /// volume is forced to zero by the integer assignment, no map solver can repair them (the
   /// typical failure of rounding: two planes or a plane and a singular line merged).
   int collapsed_tets = 0;
-  int stiffening_iterations = 0, barrier_iterations = 0;
+  int stiffening_iterations = 0;  // rounding baseline only
+  /// How the map was made: "global" (one solve of the whole reduced system + untangling) or
+  /// "refined" (the same after local exact splits of over-constrained tets; tets_added > 0).
+  std::string method = "global";
+  int tets_added = 0;
+  bool untangle_ran = false;
+  UntangleReport untangle;           // the untangler's report (when untangle_ran)
   double min_det = 0, mean_det = 0;  // det(J_t M_t^-1), M_t = s J_t^in (1 = volume kept)
   double energy = 0;                 // sum_t vol_t ||J_t - M_t||^2 / sum_t vol_t ||M_t||^2
   // Output.

@@ -173,7 +173,7 @@ void ReducedAssembler::assemble(const Local& local, double shift) {
   double* val = h_.valuePtr();
   std::fill(val, val + h_.nonZeros(), 0.0);
   g_.setZero();
-  // The local matrices (the costly part: barrier derivatives) are computed in parallel per chunk
+  // The local matrices (the quadratic energy's blocks) are computed in parallel per chunk
   // of tets; the scatter stays serial and in tet order, so the sums are bit-identical to a serial
   // assembly whatever the thread count.
   constexpr int kChunk = 2048;
@@ -363,6 +363,58 @@ int stiffen(const TetData& data, const std::vector<double>& x, const std::vector
     w[t] = std::min(w[t], options.max_weight);
   }
   return n;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+SimplexSet simplex_set(const TetData& data) {
+  SimplexSet s;
+  const int nt = data.n_tets();
+  s.tets.resize(nt);
+  s.ref_inv.resize(nt);
+  for (int t = 0; t < nt; ++t) {
+    for (int i = 0; i < 4; ++i) s.tets[t][i] = data.var[t][3 * i] / 3;
+    // jac[3i + l] = (s D0)^-1 (i - 1, l) for i >= 1: ref_inv is that matrix, column-major.
+    for (int i = 1; i <= 3; ++i)
+      for (int l = 0; l < 3; ++l) s.ref_inv[t][(i - 1) + 3 * l] = data.jac[t][3 * i + l];
+  }
+  return s;
+}
+
+AffineMap affine_map(const ReducedMap& map) {
+  AffineMap a;
+  a.n_unknowns = map.n_active();
+  const int n = static_cast<int>(map.n_vars());
+  a.row_begin.assign(n + 1, 0);
+  a.constant.resize(n);
+  for (int v = 0; v < n; ++v) {
+    for (std::size_t k = map.begin(v); k < map.end(v); ++k) {
+      a.col.push_back(map.index(k));
+      a.coef.push_back(map.coef(k));
+    }
+    a.constant[v] = map.constant(v);
+    a.row_begin[v + 1] = a.col.size();
+  }
+  return a;
+}
+
+UntangleReport untangle_map(const TetData& data, const ReducedMap& map, std::vector<double>& y,
+                            const InjectivityOptions& options, const Logger& log) {
+  UntangleOptions uo;
+  uo.max_outer = options.untangle_rounds;
+  uo.newton_steps = options.newton_steps;
+  uo.stall_rounds = options.stall_rounds;
+  uo.min_det = options.min_relative_det;
+  uo.time_limit_seconds = options.time_limit_seconds;
+  uo.logger = log;
+  const SimplexSet ss = simplex_set(data);
+  const AffineMap am = affine_map(map);
+  UntangleReport r = untangle(ss, am, y, uo);
+  log.info("igm: untangling: " + r.stop_reason + ", " + std::to_string(r.inverted_before) + " -> " +
+           std::to_string(r.inverted) + " inverted, " + std::to_string(r.outer_iterations) +
+           " rounds, " + std::to_string(r.newton_iterations) + " Newton steps (" +
+           std::to_string(r.seconds) + " s)");
+  return r;
 }
 
 }  // namespace hexquant::igm

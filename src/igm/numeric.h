@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Floating-point side of the integer-grid map: per-tet energy data, the reduced map z -> X, the
-// weighted quadratic solve (reparam.md §3.2, §5), adaptive stiffening (§6.1) and the
-// foldover-free barrier (§6.2). Internal to the igm stage. Exactness never depends on this
-// file: whatever z is, X = P z + q satisfies every constraint exactly.
+// weighted quadratic solve (reparam.md §3.2, §5), adaptive stiffening (§6.1) and the bridge to
+// the foldover-free untangler (§6.2, src/untangle). Internal to the igm stage. Exactness never
+// depends on this file: whatever z is, X = P z + q satisfies every constraint exactly.
 #pragma once
 
 #include <Eigen/Sparse>
@@ -46,6 +46,7 @@ class ReducedMap {
   int index(std::size_t k) const { return index_[k]; }
   double coef(std::size_t k) const { return coef_[k]; }
   double constant(int var) const { return constant_[var]; }
+  int n_vars() const { return static_cast<int>(constant_.size()); }
   /// Region variable values for active values y.
   void eval(const std::vector<double>& y, std::vector<double>& x) const;
   /// Active values from full free-variable values z.
@@ -129,14 +130,16 @@ double relative_energy(const TetData& data, const std::vector<double>& x);
 int stiffen(const TetData& data, const std::vector<double>& x, const std::vector<double>& dets,
             const InjectivityOptions& options, std::vector<double>& w);
 
-struct BarrierOutcome {
-  int iterations = 0;
-  double min_det = 0;   // over the tets that can move
-  int forced_tets = 0;  // tets whose corners are all fixed by the constraints / integers
-};
-/// Foldover-free untangling (Garanzha et al. 2021, reparam.md §6.2) by projected Newton in the
-/// active variables, starting from y.
-BarrierOutcome untangle(const TetData& data, const ReducedMap& map, std::vector<double>& y,
-                        const InjectivityOptions& options, const Logger& log);
+/// The untangler's view of the map: one point per vertex copy (region r = point r, so region
+/// variable 3r + k is coordinate k of point r), one simplex per tet with the target s J^in
+/// (J_t M_t^-1 relative, the identity is ideal), equal weights (f_eps is scale invariant, and the
+/// seamless maps we get contain parametric slivers a volume weighting would leave without force).
+SimplexSet simplex_set(const TetData& data);
+/// X = L y + c of the region variables as an AffineMap (L, c of the ReducedMap).
+AffineMap affine_map(const ReducedMap& map);
+
+/// Runs the untangler (src/untangle, Garanzha et al. 2021) on the active variables y in place.
+UntangleReport untangle_map(const TetData& data, const ReducedMap& map, std::vector<double>& y,
+                            const InjectivityOptions& options, const Logger& log);
 
 }  // namespace hexquant::igm

@@ -16,6 +16,7 @@
 //           is the one entry every command uses to obtain the MC.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,21 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
 /// Returns CheckFailed naming the first violation.
 Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result,
                             bool allow_self_adjacent = true);
+
+/// Exact local refinement for later stages (the integer-grid map frees over-constrained elements
+/// with it, issue 13): splits the given faces at their centroids, then the given edges at their
+/// midpoints, in every tet around them, with the tracer's exact chart, transition and feature
+/// inheritance. Faces and edges are given by input vertices (duplicates are ignored). The result
+/// has no walls (has_walls = false); every refined tet lies in one input tet.
+struct LocalRefinement {
+  ParamMesh mesh;
+  std::vector<int> input_tet;         // per refined tet: the input tet it lies in
+  std::vector<int> vertex_of_input;   // per input vertex: its index in mesh (-1 if unused)
+  int faces_split = 0, edges_split = 0;
+};
+Result<LocalRefinement> refine_locally(const ParamMesh& input, const ParamAnalysis& pa,
+                                       const std::vector<std::array<int, 3>>& faces,
+                                       const std::vector<std::array<int, 2>>& edges);
 
 /// Counts blocks, patches, arcs and nodes of the walls stored in `pm` (which must have walls),
 /// and how many blocks are toroidal or self-adjacent. Used to compare with stored complexes.

@@ -43,7 +43,7 @@ TEST(IgmDatasets, RoundingBaselineVerdictMatchesTheChecker) {
     RoundingOptions o;
     o.scale = scale_for_hex_count(1000, pa.parametric_volume);
     o.injectivity.stiffening_iterations = 5;
-    o.injectivity.barrier_outer_iterations = 20;
+    o.injectivity.untangle_rounds = 20;
     auto r = compute_rounding_igm(*pm, pa, o);
     ASSERT_TRUE(r.ok()) << rel << ": " << r.error().message;
     ++runs;

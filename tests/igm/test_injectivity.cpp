@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The injectivity steps in the reduced variables: the barrier untangles a tangled start while
-// the constraints stay exact; the stiffening rules touch only inverted tets.
+// The injectivity steps in the reduced variables: the untangler (src/untangle) untangles a
+// tangled start while the constraints stay exact; the stiffening rules touch only inverted tets.
 #include <gtest/gtest.h>
 
 #include <optional>
@@ -42,7 +42,14 @@ BoxSetup box_setup() {
   return s;
 }
 
-TEST(Injectivity, BarrierUntanglesATangledStart) {
+int count_inverted_at(const TetData& data, const ReducedMap& map, const std::vector<double>& y,
+                      double margin) {
+  std::vector<double> x;
+  map.eval(y, x);
+  return count_inverted(relative_dets(data, x), margin);
+}
+
+TEST(Injectivity, UntanglerUntanglesATangledStart) {
   BoxSetup s = box_setup();
   const TetData data = build_tet_data(s.pm, *s.sys);
   const ReducedMap map(*s.sys, {}, {});
@@ -63,13 +70,18 @@ TEST(Injectivity, BarrierUntanglesATangledStart) {
   const int tangled = count_inverted(relative_dets(data, x), 0.0);
   ASSERT_GT(tangled, 0) << "the perturbation must invert some tets for this test to mean anything";
   InjectivityOptions opt;
-  const BarrierOutcome b = untangle(data, map, y, opt, Logger());
+  const std::vector<double> y_before = y;
+  const UntangleReport b = untangle_map(data, map, y, opt, Logger());
   map.eval(y, x);
   EXPECT_EQ(count_inverted(relative_dets(data, x), opt.min_relative_det), 0)
       << tangled << " tangled at start";
+  EXPECT_TRUE(b.untangled) << b.stop_reason;
+  EXPECT_EQ(b.inverted_before, count_inverted_at(data, map, y_before, opt.min_relative_det));
   EXPECT_GT(b.min_det, opt.min_relative_det);
-  EXPECT_GT(b.iterations, 0);
-  EXPECT_EQ(b.forced_tets, 0);
+  EXPECT_GT(b.newton_iterations, 0);
+  EXPECT_FALSE(b.eps_schedule.empty());
+  // The constraints hold whatever y is: the untangled map still satisfies them exactly after
+  // recovery (checked by the quantized pipeline tests); here the corners stay pinned.
 }
 
 TEST(Injectivity, StiffeningRulesTouchOnlyInvertedTets) {
