@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
-// Benchmark of the integer-grid-map stage over the dataset: per file, the rounding baseline at
-// N hexes (valid or not, inverted tets before/after repair, time per stage, medians over
-// repetitions), and optionally the coarsest N where rounding yields a valid map (binary search,
-// paper Table 2 column "round": the hex count of the coarsest valid map; the "ours" column needs
-// the quantizer).
+// Benchmark of the integer-grid-map stage.
 //
-//   bench_igm [--hexes N] [--repeat R] [--filter SUBSTRING] [--stiffening K] [--coarsest]
+//   bench_igm [--corpus] [--families S] [--files S] [--walls stored|traced|both] [...]
+//     The stress corpus (bench/igm_corpus.cpp): success rate per family, the map stage's CPU
+//     and wall seconds (median, max), and why each failure fails.
+//   bench_igm --rounding [--hexes N] [--repeat R] [--filter SUBSTRING] [--stiffening K]
+//             [--coarsest]
+//     Per dataset file, the rounding baseline at N hexes (valid or not, inverted tets
+//     before/after repair, time per stage, medians over repetitions), and optionally the coarsest
+//     N where rounding yields a valid map (binary search, paper Table 2 column "round").
 //   bench_igm --scaling [--repeat R]     cost per tet of the quantized map on growing boxes
 #include <algorithm>
 #include <array>
@@ -23,6 +26,10 @@
 
 namespace fs = std::filesystem;
 using namespace hexquant;
+
+namespace hexquant::bench {
+int run_corpus(int argc, char** argv);
+}
 
 namespace {
 
@@ -144,7 +151,7 @@ int run_scaling(int repeat) {
       }
       for (const StageTime& s : res->report.stages) {
         if (s.name == "constraints") constr.push_back(s.seconds);
-        if (s.name == "solve+stiffening") solve.push_back(s.seconds);
+        if (s.name == "solve" || s.name == "untangle") solve.push_back(s.seconds);
         if (s.name == "recovery+check") rec.push_back(s.seconds);
       }
     }
@@ -158,6 +165,12 @@ int run_scaling(int repeat) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bool rounding = false;
+  for (int i = 1; i < argc; ++i) {
+    rounding = rounding || std::string(argv[i]) == "--rounding";
+    if (std::string(argv[i]) == "--scaling") rounding = true;  // parsed below
+  }
+  if (!rounding) return hexquant::bench::run_corpus(argc, argv);
   double hexes = 1000;
   int repeat = 1, stiffening = -1;
   bool coarsest = false, scaling = false;
@@ -177,11 +190,13 @@ int main(int argc, char** argv) {
       coarsest = true;
     else if (a == "--scaling")
       scaling = true;
+    else if (a == "--rounding")
+      continue;
     else {
       std::fprintf(
           stderr,
-          "usage: bench_igm [--hexes N] [--repeat R] [--filter S] [--stiffening K] [--coarsest] "
-          "[--scaling]\n");
+          "usage: bench_igm --rounding [--hexes N] [--repeat R] [--filter S] [--stiffening K] "
+          "[--coarsest] | --scaling [--repeat R] | [--corpus ...]\n");
       return 64;
     }
   }

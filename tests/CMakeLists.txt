@@ -43,6 +43,7 @@ hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/te
 hexquant_add_test(untangle SOURCES untangle/test_untangle.cpp DEPS hexquant::untangle hexquant::core)
 hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/test_elimination.cpp
   igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp igm/test_single_cube.cpp igm/test_refine.cpp
+  igm/test_stress_sample.cpp
   DEPS hexquant::igm hexquant::generate)
 hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
   pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)

@@ -164,3 +164,33 @@ Result<GeneratedShape> finish(MeshBuilder&& b, ExpectedStructure expected, std::
 }
 
 }  // namespace hexquant::gen
+
+namespace hexquant {
+
+Result<ParamMesh> jitter_positions(const ParamMesh& pm, double amount, std::uint64_t seed,
+                                   int* moved) {
+  if (!(amount >= 0 && amount <= 0.5))
+    return make_error(ErrorCode::Usage, "jitter: the amount must be in [0, 0.5]");
+  std::vector<Vec3d> pos = pm.mesh.positions();
+  const int n = gen::jitter(pm.mesh, amount, seed, pos);
+  if (moved) *moved = n;
+  // Same tets, so the rebuilt topology numbers faces and edges identically.
+  auto out = make_param_mesh(std::move(pos), pm.mesh.tets(), pm.chart);
+  if (!out) return out.error();
+  ParamMesh& r = out.value();
+  r.source = pm.source + " (jittered)";
+  r.rational_tokens = pm.rational_tokens;
+  r.has_walls = pm.has_walls;
+  r.wall_face = pm.wall_face;
+  r.wall_distance = pm.wall_distance;
+  r.has_features = pm.has_features;
+  r.feature_vertex = pm.feature_vertex;
+  r.feature_edge = pm.feature_edge;
+  r.feature_face = pm.feature_face;
+  r.n_feature_vertices_in_file = pm.n_feature_vertices_in_file;
+  r.n_feature_edges_in_file = pm.n_feature_edges_in_file;
+  r.n_feature_faces_in_file = pm.n_feature_faces_in_file;
+  return out;
+}
+
+}  // namespace hexquant

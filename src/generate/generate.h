@@ -118,4 +118,11 @@ struct RefineStats {
 /// refined mesh would exceed 2^31 - 1 entities.
 Result<ParamMesh> refine(const ParamMesh& pm, int levels, RefineStats* stats = nullptr);
 
+/// The generator's --jitter on any map: interior vertices moved in 3D by up to `amount` (0..0.5)
+/// times their shortest incident edge, a move that would make a tet non-positive in 3D halved up
+/// to four times, then skipped. The map (charts), walls and features are unchanged, so J_in
+/// changes but not the map's structure. `moved` receives the number of vertices moved.
+Result<ParamMesh> jitter_positions(const ParamMesh& pm, double amount, std::uint64_t seed,
+                                   int* moved = nullptr);
+
 }  // namespace hexquant

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -24,6 +25,12 @@ double scale_for_hex_count(double target_hexes, double parametric_volume) {
 
 namespace igm {
 namespace {
+
+// Process CPU seconds (all threads): the stage cost on a shared machine.
+struct CpuClock {
+  std::clock_t start = std::clock();
+  double seconds() const { return double(std::clock() - start) / CLOCKS_PER_SEC; }
+};
 
 struct Timer {
   std::vector<StageTime>& stages;
@@ -193,6 +200,7 @@ Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnaly
                                            const IgmOptions& options) {
   using namespace igm;
   Stopwatch total;
+  const CpuClock cpu;
   IgmReport report;
   std::vector<StageTime> stages;
   Timer timer{stages, {}};
@@ -245,6 +253,7 @@ Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnaly
         res->report.tets_added = cur->mesh.n_tets() - pm.mesh.n_tets();
         res->report.method = res->report.tets_added > 0 ? "refined" : "global";
         res->report.seconds = total.seconds();
+        res->report.cpu_seconds = cpu.seconds();
         // §8.7: the volume is fixed by the constraints; a mismatch means a convention bug.
         if (constraints.hexes > 0 && res->report.hexes != constraints.hexes) {
           log.info("igm: warning: the map has " + std::to_string(res->report.hexes) +
@@ -268,6 +277,7 @@ Result<IgmResult> compute_integer_grid_map(const ParamMesh& pm, const ParamAnaly
       res->report.tets_added = cur->mesh.n_tets() - pm.mesh.n_tets();
       res->report.method = res->report.tets_added > 0 ? "refined" : "global";
       res->report.seconds = total.seconds();
+      res->report.cpu_seconds = cpu.seconds();
       return res;
     }
     std::sort(faces.begin(), faces.end());
@@ -291,6 +301,7 @@ Result<IgmResult> compute_rounding_igm(const ParamMesh& pm, const ParamAnalysis&
                                        const RoundingOptions& options) {
   using namespace igm;
   Stopwatch total;
+  const CpuClock cpu;
   IgmReport report;
   std::vector<StageTime> stages;
   Timer timer{stages, {}};
@@ -403,7 +414,10 @@ Result<IgmResult> compute_rounding_igm(const ParamMesh& pm, const ParamAnalysis&
     timer.lap("untangle");
   }
   auto res = finish(pm, *sys, data, std::move(z_full), std::move(report), options.check, stages);
-  if (res) res->report.seconds = total.seconds();
+  if (res) {
+    res->report.seconds = total.seconds();
+    res->report.cpu_seconds = cpu.seconds();
+  }
   return res;
 }
 

@@ -179,6 +179,7 @@ struct IgmReport {
   bool valid_igm = false;
   std::vector<StageTime> stages;
   double seconds = 0;
+  double cpu_seconds = 0;  // process CPU time of the call (all threads; a measurement)
 };
 
 struct IgmResult {
