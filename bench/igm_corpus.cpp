@@ -131,6 +131,55 @@ struct Config {
   IgmOptions igm;
 };
 
+// The dev relatives of the held-out failures (issue 13): a hole (n02c box_cyl, s15c cylinder),
+// cavities (s10 cyl_cutsphere, cube_sphere), fillets (s13 cube_rounded_2), interior singular
+// nodes (tetrahedra, dodecahedra, the bridge), made harder without changing the map's structure:
+// scrambled charts, strong 3D jitter, refined then jittered or scrambled; at N = 1 and 1000.
+bool hard_relative(const std::string& name) {
+  for (const char* k : {"n02c", "s15c", "s10c", "s10u", "cube_sphere", "s13c", "s13u",
+                        "tetrahedron", "s06c", "s06u", "s09c"})
+    if (name.find(k) != std::string::npos) return true;
+  return false;
+}
+
+template <class Add>
+void add_hard_variants(Add& add, const std::vector<fs::path>& files, bool traced,
+                       const std::string& w) {
+  using Variant = std::function<Result<ParamMesh>(ParamMesh)>;
+  const std::pair<const char*, Variant> variants[] = {
+      {"scrambled", [](ParamMesh pm) -> Result<ParamMesh> { return scramble_charts(pm, 3); }},
+      {"jittered 0.5", [](ParamMesh pm) { return jitter_positions(pm, 0.5, 11); }},
+      {"refined+jittered",
+       [](ParamMesh pm) -> Result<ParamMesh> {
+         auto r = refine(pm, 1);
+         if (!r) return r.error();
+         return jitter_positions(*r, 0.5, 5);
+       }},
+      {"refined+scrambled",
+       [](ParamMesh pm) -> Result<ParamMesh> {
+         auto r = refine(pm, 1);
+         if (!r) return r.error();
+         return scramble_charts(*r, 9);
+       }},
+  };
+  for (const fs::path& f : files) {
+    if (!hard_relative(f.stem().string())) continue;
+    const std::string path = f.string();
+    for (const auto& [vname, variant] : variants) {
+      auto input = [path, variant]() -> Result<ParamMesh> {
+        auto pm = load_param_mesh(path);
+        if (!pm) return pm.error();
+        return variant(std::move(pm).value());
+      };
+      for (double n : {1.0, 1000.0}) {
+        char fam[64];
+        std::snprintf(fam, sizeof fam, "hard %s N=%g", vname, n);
+        add({fam + w, f.stem().string(), input, n, 1, ArcRange::Integer, traced});
+      }
+    }
+  }
+}
+
 std::vector<Case> build_corpus(const Config& cfg) {
   std::vector<Case> cases;
   std::vector<std::pair<bool, const char*>> walls;
@@ -193,6 +242,7 @@ std::vector<Case> build_corpus(const Config& cfg) {
       add({"prism coarse" + w, name + " s=0", [g] { return generated(g); }, 0, 0,
            ArcRange::NonNegative, traced});
     }
+    add_hard_variants(add, files, traced, w);
     const std::pair<ShapeKind, int> shapes[] = {
         {ShapeKind::Box, 0}, {ShapeKind::Polycube, 0}, {ShapeKind::Prism, 5}, {ShapeKind::Ring, 0}};
     for (const auto& [kind, valence] : shapes) {
@@ -253,7 +303,7 @@ int run_corpus(int argc, char** argv) {
       "integer-grid map stress corpus: %zu cases (igm cpu = process CPU seconds of the "
       "map stage, all threads; wall on a shared machine)\n",
       cases.size());
-  std::printf("%-26s %-32s %7s %7s %5s %-7s %5s %4s %-20s %7s %7s  %s\n", "family", "case", "tets",
+  std::printf("%-36s %-32s %7s %7s %5s %-7s %5s %4s %-20s %7s %7s  %s\n", "family", "case", "tets",
               "hexes", "inv0", "method", "added", "rnds", "untangle", "igm cpu", "wall", "result");
   struct Family {
     int n = 0, valid = 0;
@@ -262,6 +312,7 @@ int run_corpus(int argc, char** argv) {
   };
   std::map<std::string, Family> fam;
   std::vector<std::string> order;
+  std::vector<double> cpu_valid, cpu_failed, wall_valid, wall_failed;
   for (const Case& c : cases) {
     const Outcome o = run_case(c, cfg.igm);
     if (!fam.count(c.family)) order.push_back(c.family);
@@ -273,20 +324,24 @@ int run_corpus(int argc, char** argv) {
       f.wall.push_back(o.igm_wall);
     }
     if (!o.valid) f.failures.push_back(c.name + ": " + o.failed);
-    std::printf("%-26s %-32s %7d %7lld %5d %-7s %5d %4d %-20s %7.2f %7.2f  %s\n", c.family.c_str(),
+    if (o.igm_cpu >= 0) {
+      (o.valid ? cpu_valid : cpu_failed).push_back(o.igm_cpu);
+      (o.valid ? wall_valid : wall_failed).push_back(o.igm_wall);
+    }
+    std::printf("%-36s %-32s %7d %7lld %5d %-7s %5d %4d %-20s %7.2f %7.2f  %s\n", c.family.c_str(),
                 short_name(c.name).c_str(), o.tets, static_cast<long long>(o.hexes),
                 o.inverted_before, o.method.c_str(), o.tets_added, o.rounds, o.untangle.c_str(),
                 o.igm_cpu, o.igm_wall, o.valid ? "valid" : o.failed.c_str());
     std::fflush(stdout);
   }
-  std::printf("\n%-26s %6s %6s %7s %9s %9s %9s %9s\n", "family", "cases", "valid", "rate",
+  std::printf("\n%-36s %6s %6s %7s %9s %9s %9s %9s\n", "family", "cases", "valid", "rate",
               "cpu med", "cpu max", "wall med", "wall max");
   int n100 = 0, v100 = 0;
   for (const std::string& name : order) {
     const Family& f = fam[name];
     const double mx_c = f.cpu.empty() ? 0 : *std::max_element(f.cpu.begin(), f.cpu.end());
     const double mx_w = f.wall.empty() ? 0 : *std::max_element(f.wall.begin(), f.wall.end());
-    std::printf("%-26s %6d %6d %6.1f%% %9.2f %9.2f %9.2f %9.2f\n", name.c_str(), f.n, f.valid,
+    std::printf("%-36s %6d %6d %6.1f%% %9.2f %9.2f %9.2f %9.2f\n", name.c_str(), f.n, f.valid,
                 100.0 * f.valid / std::max(1, f.n), median(f.cpu), mx_c, median(f.wall), mx_w);
     const bool coarse = name.find("N=1 ") != std::string::npos ||
                         name.find("s=0") != std::string::npos ||
@@ -298,6 +353,15 @@ int run_corpus(int argc, char** argv) {
   }
   std::printf("\nat N >= 100: %d / %d valid (%.1f%%)\n", v100, n100,
               100.0 * v100 / std::max(1, n100));
+  auto max_of = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+  };
+  std::printf("map stage, valid:   %zu maps, cpu median %.2f s, max %.2f s (wall %.2f / %.2f)\n",
+              cpu_valid.size(), median(cpu_valid), max_of(cpu_valid), median(wall_valid),
+              max_of(wall_valid));
+  std::printf("map stage, invalid: %zu maps, cpu median %.2f s, max %.2f s (wall %.2f / %.2f)\n",
+              cpu_failed.size(), median(cpu_failed), max_of(cpu_failed), median(wall_failed),
+              max_of(wall_failed));
   std::printf("\nfailures:\n");
   for (const std::string& name : order)
     for (const std::string& why : fam[name].failures)

@@ -128,15 +128,16 @@ Result<GeneratedShape> finish(MeshBuilder&& b, ExpectedStructure expected, std::
     for (int f = 0; f < m.n_faces(); ++f) {
       const int t = m.halfface_tet(2 * f);
       const auto& fv = m.face_vertices(f);
-      const bool wall = m.is_boundary_face(f) ||
-                        fin.is_wall(pm.param_of(t, fv[0]), pm.param_of(t, fv[1]),
-                                    pm.param_of(t, fv[2]));
+      const bool wall =
+          m.is_boundary_face(f) ||
+          fin.is_wall(pm.param_of(t, fv[0]), pm.param_of(t, fv[1]), pm.param_of(t, fv[2]));
       pm.wall_face[f] = wall ? 1 : 0;
       n_walls += wall;
     }
     if (n_walls != out.expected.wall_faces) {
       return check_failed(out.name,
-                          "marked " + std::to_string(n_walls) + " wall faces, the construction has " +
+                          "marked " + std::to_string(n_walls) +
+                              " wall faces, the construction has " +
                               std::to_string(out.expected.wall_faces),
                           -1);
     }
@@ -151,7 +152,8 @@ Result<GeneratedShape> finish(MeshBuilder&& b, ExpectedStructure expected, std::
   for (int t = 0; t < m.n_tets(); ++t) {
     if (orient3d(pm.param(t, 0), pm.param(t, 1), pm.param(t, 2), pm.param(t, 3)) !=
         Sign::Positive) {
-      return check_failed(out.name, "tet " + std::to_string(t) + " is not positive in the chart", t);
+      return check_failed(out.name, "tet " + std::to_string(t) + " is not positive in the chart",
+                          t);
     }
     const Tet& tv = m.tet(t);
     if (orient3d(m.position(tv[0]), m.position(tv[1]), m.position(tv[2]), m.position(tv[3])) !=
@@ -190,6 +192,14 @@ Result<ParamMesh> jitter_positions(const ParamMesh& pm, double amount, std::uint
   r.n_feature_vertices_in_file = pm.n_feature_vertices_in_file;
   r.n_feature_edges_in_file = pm.n_feature_edges_in_file;
   r.n_feature_faces_in_file = pm.n_feature_faces_in_file;
+  return out;
+}
+
+ParamMesh scramble_charts(const ParamMesh& pm, std::uint64_t seed) {
+  ParamMesh out = pm;
+  gen::scramble(out, seed);
+  out.source = pm.source + " (scrambled)";
+  out.rational_tokens = true;
   return out;
 }
 

@@ -81,9 +81,9 @@ struct ExpectedStructure {
 struct GeneratedShape {
   ParamMesh mesh;
   ExpectedStructure expected;
-  std::string name;            // "box", "polycube", "prism-3", "ring"
-  std::vector<IntBox> boxes;   // polycube: the boxes actually used (drawn ones for --random)
-  int jittered_vertices = 0;   // vertices actually moved by the jitter
+  std::string name;           // "box", "polycube", "prism-3", "ring"
+  std::vector<IntBox> boxes;  // polycube: the boxes actually used (drawn ones for --random)
+  int jittered_vertices = 0;  // vertices actually moved by the jitter
 };
 
 /// "box", "polycube", "prism-K", "ring" -> kind (and K). Fails with ErrorCode::Usage.
@@ -124,5 +124,10 @@ Result<ParamMesh> refine(const ParamMesh& pm, int levels, RefineStats* stats = n
 /// changes but not the map's structure. `moved` receives the number of vertices moved.
 Result<ParamMesh> jitter_positions(const ParamMesh& pm, double amount, std::uint64_t seed,
                                    int* moved = nullptr);
+
+/// The generator's --scramble on any map: every tet re-expressed in a random chart (rotation of
+/// Oct + small rational translation), exactly. The transitions change, the integer-grid structure
+/// the map defines does not.
+ParamMesh scramble_charts(const ParamMesh& pm, std::uint64_t seed);
 
 }  // namespace hexquant
