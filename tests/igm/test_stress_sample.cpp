@@ -5,6 +5,10 @@
 // volume is the quantized hex count, and report how it was made.
 #include <gtest/gtest.h>
 
+#include <map>
+
+#include "core/predicates.h"
+#include "generate/generate.h"
 #include "support/test_support.h"
 
 namespace hexquant {
@@ -48,6 +52,61 @@ TEST(IgmStressSample, CoarsePrisms) {
 TEST(IgmStressSample, ScrambledCharts) {
   expect_valid_map({"prism-6", "--scramble", "2", "--resolution", "2"}, "27");
   expect_valid_map({"ring", "--scramble", "5"}, "100");
+}
+
+// The corpus variants of any map (jitter_positions, scramble_charts) change J_in or the charts but
+// not the map's structure: same tets, walls, exact volume, singular edges by valence.
+std::map<int, int> singular_by_valence(const ParamAnalysis& pa) {
+  std::map<int, int> m;
+  for (int e : pa.singular_edges) ++m[pa.edges[e].quarter_turns];
+  return m;
+}
+
+TEST(IgmStressSample, CorpusVariantsKeepTheMapStructure) {
+  GenerateOptions g;
+  g.shape = ShapeKind::Prism;
+  g.prism_valence = 5;
+  g.resolution = 2;
+  g.walls = true;
+  auto shape = generate(g);
+  ASSERT_TRUE(shape) << shape.error().message;
+  const ParamMesh& pm = shape->mesh;
+  const ParamAnalysis pa = analyze(pm);
+  int moved = 0;
+  auto jit = jitter_positions(pm, 0.5, 11, &moved);
+  ASSERT_TRUE(jit) << jit.error().message;
+  EXPECT_GT(moved, 0);
+  EXPECT_EQ(jit->mesh.tets(), pm.mesh.tets());
+  EXPECT_EQ(jit->chart, pm.chart);
+  EXPECT_EQ(jit->wall_face, pm.wall_face);
+  int changed = 0;
+  for (int v = 0; v < pm.mesh.n_vertices(); ++v)
+    for (int k = 0; k < 3; ++k)
+      if (jit->mesh.position(v)[k] != pm.mesh.position(v)[k]) {
+        ++changed;
+        break;
+      }
+  EXPECT_EQ(changed, moved);
+  for (int t = 0; t < jit->mesh.n_tets(); ++t) {
+    const auto& tv = jit->mesh.tet(t);
+    ASSERT_EQ(orient3d(jit->mesh.position(tv[0]), jit->mesh.position(tv[1]),
+                       jit->mesh.position(tv[2]), jit->mesh.position(tv[3])),
+              Sign::Positive);
+  }
+  EXPECT_FALSE(jitter_positions(pm, 0.6, 1));  // out of the generator's range
+
+  const ParamMesh scr = scramble_charts(pm, 3);
+  EXPECT_NE(scr.chart, pm.chart);
+  const ParamAnalysis sa = analyze(scr);
+  EXPECT_TRUE(sa.seamless());
+  EXPECT_GT(sa.non_identity_transitions(), pa.non_identity_transitions());
+  EXPECT_EQ(singular_by_valence(sa), singular_by_valence(pa));
+  Rational v0, v1;
+  for (int t = 0; t < pm.mesh.n_tets(); ++t) {
+    v0 += det3(pm.param(t, 0), pm.param(t, 1), pm.param(t, 2), pm.param(t, 3));
+    v1 += det3(scr.param(t, 0), scr.param(t, 1), scr.param(t, 2), scr.param(t, 3));
+  }
+  EXPECT_EQ(v0, v1);
 }
 
 }  // namespace
