@@ -3,7 +3,7 @@ hexquant_add_stage(core
   SOURCES core/rational.cpp core/octahedral.cpp core/predicates.cpp core/error.cpp core/log.cpp
   DEPS PkgConfig::GMPXX)
 hexquant_add_stage(mesh SOURCES mesh/tet_mesh.cpp DEPS hexquant::core)
-hexquant_add_stage(io SOURCES io/hexex.cpp DEPS hexquant::core)
+hexquant_add_stage(io SOURCES io/hexex.cpp io/hex_mesh_io.cpp io/hex_mesh_write.cpp DEPS hexquant::core)
 hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
   DEPS hexquant::mesh hexquant::io)
 hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp generate/polycube.cpp
@@ -24,8 +24,9 @@ hexquant_add_stage(igm
     igm/freedom.cpp igm/refine.cpp igm/check.cpp igm/constraints.cpp
   DEPS hexquant::param hexquant::untangle hexquant::trace Eigen3::Eigen hexquant_cholmod TBB::tbb)
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
-  extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
-  DEPS hexquant::igm)
+  extract/pieces.cpp extract/structure.cpp extract/distance.cpp
+  extract/raster_geom.cpp extract/raster.cpp extract/raster_cells.cpp
+  DEPS hexquant::igm TBB::tbb)
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)

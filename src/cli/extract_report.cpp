@@ -76,6 +76,9 @@ Json hex_report_json(const std::string& input, const std::string& output, const 
   sk["bridged_degenerate_faces"] = st.bridged_degenerate_faces;
   sk["pieces"] = st.pieces;
   sk["exact_fallback_tets"] = st.exact_fallback_tets;
+  sk["method"] = st.method;
+  if (!st.raster_fallback.empty()) sk["raster_fallback"] = st.raster_fallback;
+  sk["grid_points"] = st.grid_points;
   j["extraction"] = sk;
   return j;
 }
