@@ -156,6 +156,23 @@ std::vector<Vec3Q> path_constraint_residuals(const ParamMesh& pm, const ParamAna
   return out;
 }
 
+double realized_scale(const ParamMesh& pm, const ParamAnalysis& pa, const PathConstraintSet& pcs) {
+  double offset_r = 0, r_r = 0;
+  for (const PathConstraint& c : pcs.constraints) {
+    Transition tau = Transition::identity();
+    for (int h : c.halffaces) tau = tau.then(pa.transition(h));
+    const Vec3Q r =
+        pm.param_of(c.tet_to, c.vertex_to) - tau.apply(pm.param_of(c.tet_from, c.vertex_from));
+    for (int k = 0; k < 3; ++k) {
+      if (!c.constrained[k]) continue;
+      const double rk = r[k].get_d();
+      offset_r += static_cast<double>(c.offset[k]) * rk;
+      r_r += rk * rk;
+    }
+  }
+  return r_r > 0 && offset_r > 0 ? offset_r / r_r : 0;
+}
+
 Result<PathConstraintSet> parse_path_constraints(std::string_view text, const std::string& name) {
   Reader in(tokenize(text), name);
   PathConstraintSet pcs;

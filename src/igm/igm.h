@@ -206,6 +206,15 @@ Result<bool> validate_path_constraints(const ParamMesh& pm, const PathConstraint
 std::vector<Vec3Q> path_constraint_residuals(const ParamMesh& pm, const ParamAnalysis& pa,
                                              const PathConstraintSet& constraints);
 
+/// The scale the quantized offsets realize on the input map: the least-squares s minimizing
+/// sum (offset_k - s r_k)^2 over the imposed components, r = u(tet_to, v_to) - tau(u(tet_from,
+/// v_from)) (a measurement in doubles). This is the energy target's scale that keeps the path
+/// constraints closest to the scaled input. Unlike cbrt(hexes / V) it is not inflated when a few
+/// short arcs are rounded up (which adds hexes locally, not uniformly). 0 if there is no
+/// non-zero displacement to fit.
+double realized_scale(const ParamMesh& pm, const ParamAnalysis& pa,
+                      const PathConstraintSet& constraints);
+
 Result<PathConstraintSet> parse_path_constraints(std::string_view text, const std::string& name);
 Result<PathConstraintSet> read_path_constraints(const std::string& path);
 std::string format_path_constraints(const PathConstraintSet& constraints);

@@ -185,10 +185,15 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
     clock.done("path_constraints", count_line("constraints", r.path_constraints));
 
     IgmOptions io;
-    // Energy target s' J_in with s' = cbrt(quantized hexes / V): the scale the quantized lengths
-    // actually realize. At coarse targets the quantization rounds lengths up (l >= 1 on links),
-    // and aiming the map at the requested s instead would fight the constraints.
-    io.scale = scale_for_hex_count(static_cast<double>(r.quantization->hexes), volume.get_d());
+    // Energy target s' J_in with s' the scale the quantized lengths actually realize: at coarse
+    // targets the quantization rounds lengths up (l >= 1 on links), and aiming the map at the
+    // requested s instead would fight the constraints. s' is fitted to the path constraints
+    // (realized_scale); cbrt(hexes / V) overestimates it when a few short arcs are rounded up
+    // (hand.hexex at N = 1000: 1540 hexes, s' 1.17 vs the offsets' 1.0, constraints 3.8 units
+    // off the target map).
+    io.scale = realized_scale(c->mesh, c->analysis, *pcs);
+    if (!(io.scale > 0))
+      io.scale = scale_for_hex_count(static_cast<double>(r.quantization->hexes), volume.get_d());
     io.injectivity = o.injectivity;
     io.logger = o.logger;
     auto igm = compute_integer_grid_map(c->mesh, c->analysis, *pcs, io);

@@ -102,5 +102,21 @@ TEST(PathConstraintFile, ValidationAgainstTheMesh) {
   EXPECT_FALSE(validate_path_constraints(pm, bad_vertex).ok());
 }
 
+// The scale fitted to the offsets: exact when the offsets are s times the input displacements;
+// a short component rounded up moves it only by its share of the squared displacements, while
+// cbrt(hexes / V) would follow the hex count.
+TEST(PathConstraintFile, RealizedScaleFitsTheOffsets) {
+  test::BoxSpec spec;  // [0, 3/2] x [0, 1] x [0, 6/5]: the corner (3, 2, 0) is at (3/2, 1, 0)
+  const ParamMesh pm = test::make_box(spec);
+  const ParamAnalysis pa = analyze(pm);
+  PathConstraintSet s = sample_set();
+  s.constraints[0].offset = Vec3i(3, 2, 0);  // exactly 2 x (3/2, 1)
+  EXPECT_DOUBLE_EQ(realized_scale(pm, pa, s), 2.0);
+  s.constraints[0].offset = Vec3i(3, 3, 0);  // the short component rounded up
+  EXPECT_NEAR(realized_scale(pm, pa, s), (3 * 1.5 + 3 * 1.0) / (1.5 * 1.5 + 1.0), 1e-12);
+  s.constraints.erase(s.constraints.begin());  // only the zero-length constraint is left
+  EXPECT_EQ(realized_scale(pm, pa, s), 0.0);
+}
+
 }  // namespace
 }  // namespace hexquant
