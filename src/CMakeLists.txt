@@ -14,7 +14,7 @@ hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp
   mc/build_incidence.cpp mc/build_critical.cpp mc/queries.cpp mc/validate.cpp mc/validate_graph.cpp
   mc/vtk.cpp DEPS hexquant::param)
 hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamless/edges.cpp
-  seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp DEPS hexquant::param)
+  seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp seamless/structure.cpp DEPS hexquant::param)
 hexquant_add_stage(igm
   SOURCES igm/igm.cpp igm/cut_mesh.cpp igm/elimination.cpp igm/system.cpp igm/numeric.cpp
     igm/barrier.cpp igm/check.cpp igm/constraints.cpp

@@ -35,7 +35,8 @@ hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.
   extract/mesh_readers.cpp DEPS hexquant::extract hexquant::param)
 hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp seamless/test_cli_auto_sanitize.cpp
-  seamless/test_auto_sanitize_datasets.cpp DEPS hexquant::seamless hexquant::generate)
+  seamless/test_auto_sanitize_datasets.cpp seamless/test_structure.cpp DEPS hexquant::seamless
+  hexquant::generate)
 hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp trace/test_complex_for.cpp
   trace/test_mc_trace_cli.cpp DEPS hexquant::trace hexquant::generate hexquant::quantize hexquant::io)
 hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/test_quantize.cpp

@@ -19,7 +19,7 @@ namespace hexquant::seamless_detail {
 struct SnapIssue {
   enum class Kind { Rotation, Alignment, FeatureEdge };
   Kind kind = Kind::Rotation;
-  int element = -1;          // face id (Rotation, Alignment) or edge id (FeatureEdge)
+  int element = -1;  // face id (Rotation, Alignment) or edge id (FeatureEdge)
   double best = 0, second = 0, scale = 0;
 };
 /// "rotation snapping is ambiguous at face 17 (best residual ..., second best ..., ...)".
@@ -28,10 +28,10 @@ std::string describe(const SnapIssue& issue, const SanitizeOptions& o);
 /// The working parametrization: per-corner values (exact and double) in the working charts,
 /// and the snapped combinatorial data in those charts.
 struct Working {
-  std::vector<Vec3Q> value;             // 4 per tet
-  std::vector<Vec3d> value_d;           // double copy (for snapping decisions only)
-  std::vector<std::int8_t> rotation;    // per face: maps chart of tet(2f) into chart of tet(2f+1)
-  std::vector<std::int8_t> axis;        // per face: aligned axis in the chart of tet(2f), or -1
+  std::vector<Vec3Q> value;           // 4 per tet
+  std::vector<Vec3d> value_d;         // double copy (for snapping decisions only)
+  std::vector<std::int8_t> rotation;  // per face: maps chart of tet(2f) into chart of tet(2f+1)
+  std::vector<std::int8_t> axis;      // per face: aligned axis in the chart of tet(2f), or -1
   bool recharted = false;
 };
 
@@ -79,9 +79,9 @@ struct EdgeAlignment {
 
 /// Per-edge structure of the snapped map.
 struct EdgeStructure {
-  std::vector<char> singular;               // holonomy != id, or a boundary crease/fold
-  std::vector<EdgeAlignment> constraints;   // feature edges and boundary folds (360 degrees)
-  std::vector<SnapIssue> issues;            // such edges that are not nearly axis-aligned
+  std::vector<char> singular;              // holonomy != id, or a boundary crease/fold
+  std::vector<EdgeAlignment> constraints;  // feature edges and boundary folds (360 degrees)
+  std::vector<SnapIssue> issues;           // such edges that are not nearly axis-aligned
 };
 EdgeStructure classify_edges(const ParamMesh& pm, const Working& w, const SanitizeOptions& o);
 
@@ -90,20 +90,83 @@ EdgeStructure classify_edges(const ParamMesh& pm, const Working& w, const Saniti
 bool edge_alignment(const ParamMesh& pm, const Working& w, int e, const SanitizeOptions& o,
                     EdgeAlignment& out, SnapIssue& issue);
 
+/// Integer linear form over system variables, sorted by variable.
+using Lin = std::vector<std::pair<int, std::int64_t>>;
+/// a * sa + b * sb + (extra >= 0 ? ec * x_extra : 0)
+Lin combine(const Lin& a, int sa, const Lin& b, int sb, int extra, int ec);
+
+/// A scalar of the equation graph as the spanning forest expresses it:
+/// sign * value(root) + sum_j c_j t_j over sheet translation coordinates t_j.
+struct Expr {
+  int root = -1;
+  int sign = 1;
+  Lin lin;
+  bool operator==(const Expr&) const = default;
+};
+
 struct SystemOptions {
   double identity_tolerance = 0.05;
   bool double_grid = true;
   bool keep_untouched = true;  // isolated sectors with identical copies keep their exact value
+  /// Snapping to the structure (structure.cpp): 0 disables it.
+  double structure_tolerance = 0;
+  bool structure_merges = true;                 // also merge nearly coincident planes
+  const std::vector<char>* singular = nullptr;  // per edge, EdgeStructure::singular
+  std::vector<char> excluded_vertex;            // vertices never tied to a plane (after a flip)
+  int max_planes_per_tet = 64;
 };
+
+/// What the snapping to the structure did inside the system.
+struct StructureStats {
+  int planes = 0;           // distinct planes (forms) the flood carried
+  std::int64_t visits = 0;  // (tet, plane) pairs
+  bool truncated = false;
+  int vertex_rows = 0;             // vertex-on-plane equations
+  int merge_rows = 0;              // plane-equals-plane equations
+  int near_misses = 0;             // vertex copies within tolerance but not on the plane (input)
+  std::vector<double> vertex_gap;  // per vertex: largest gap of its ties (0: none)
+};
+
+/// The state of solve_system that the snapping to the structure reads (structure.cpp).
+struct StructureContext {
+  const ParamMesh& pm;
+  const Working& w;
+  const std::vector<int>& sector;        // per tet corner
+  const std::vector<char>& cut;          // per face
+  const std::vector<int>& sheet_id;      // per face: cut sheet or -1
+  const std::vector<char>& orientation;  // per face: 1 if its `from` side is tet(2f+1)
+  const std::vector<Rotation>& sheet_rotation;
+  const std::vector<double>& t_est;          // 3 per sheet: translation estimates
+  const std::vector<Expr>& expr;             // per graph node (root < 0: not in the forest)
+  const std::vector<char>& excluded_vertex;  // per vertex (may be all 0)
+};
+
+/// Equations a == b tying vertices to planes (row_vertex = the vertex) and planes to planes
+/// (row_vertex = -1).
+struct StructureRows {
+  std::vector<std::pair<Expr, Expr>> rows;
+  std::vector<int> row_vertex;
+  std::vector<double> row_gap;  // distance of the vertex (or the two planes) in the input
+  StructureStats stats;
+};
+StructureRows structure_rows(const StructureContext& cx, const SystemOptions& o);
+
+/// On an exactly seamless map: the number of vertex copies within `tolerance` (relative to the
+/// longest edge of the tet) of a wall plane but not on it, plus the pairs of distinct wall planes
+/// that close in one tet (the same flood as structure_rows, exact, on the map's own transitions).
+/// 0 means tracing meets every vertex it comes near.
+int structure_near_misses(const ParamMesh& pm, const ParamAnalysis& pa, double tolerance,
+                          int max_planes_per_tet);
 
 /// The sheets, sectors, equations and exact solution (system.cpp).
 struct SystemSolution {
-  std::vector<Vec3Q> value;        // 4 per tet, exact, in the working charts
+  std::vector<Vec3Q> value;         // 4 per tet, exact, in the working charts
   std::vector<int> face_cut_sheet;  // per face: cut sheet id or -1
   std::vector<int> face_plane;      // per face: aligned sheet id or -1
   int cut_faces = 0, cut_sheets = 0, boundary_sheets = 0, feature_sheets = 0;
   int sectors = 0, nodes = 0, node_sectors = 0;
   int equations = 0, unknowns = 0, rank = 0;
+  StructureStats structure;
 };
 SystemSolution solve_system(const ParamMesh& pm, const Working& w,
                             const std::vector<EdgeAlignment>& edge_constraints,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "seamless/detail.h"
 
@@ -13,7 +14,8 @@ using namespace seamless_detail;
 
 std::string id_list(const std::vector<int>& ids, std::size_t shown = 10) {
   std::string s;
-  for (std::size_t i = 0; i < std::min(shown, ids.size()); ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
+  for (std::size_t i = 0; i < std::min(shown, ids.size()); ++i)
+    s += (i ? ", " : "") + std::to_string(ids[i]);
   if (ids.size() > shown) s += ", ...";
   return s;
 }
@@ -54,6 +56,9 @@ Error flipped_error(const char* whose, const SeamlessCheck& c, ErrorCode code) {
   return failure(msg, std::move(bad), code);
 }
 
+// Solves with the structure ties: up to this many rounds of releasing ties after a failed check.
+constexpr int kStructureRounds = 8;
+
 Error snap_error(const std::vector<SnapIssue>& issues, const SanitizeOptions& o) {
   std::vector<int> ids;
   for (const SnapIssue& s : issues) ids.push_back(s.element);
@@ -83,32 +88,79 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
   so.identity_tolerance = o.identity_tolerance;
   so.double_grid = o.double_grid;
   so.keep_untouched = !w.recharted;
+  so.structure_tolerance = o.structure_tolerance;
+  so.structure_merges = o.structure_merges;
+  so.singular = &es.singular;
   std::vector<EdgeAlignment> constraints = es.constraints;
   SanitizeResult res;
   SanitizeReport& rep = res.report;
   rep.ran = true;
   rep.recharted = w.recharted;
   rep.bbox_diagonal = bbox_diagonal(pm);
-  for (int round = 0;; ++round) {
+  rep.structure.tolerance = o.structure_tolerance;
+  int edge_rounds = 0, structure_rounds = 0;
+  for (;;) {
     SystemSolution sol = solve_system(pm, w, constraints, so);
     log.verbose("sanitize: " + std::to_string(sol.cut_sheets) + " cut sheets, " +
                 std::to_string(sol.boundary_sheets + sol.feature_sheets) + " aligned sheets, " +
                 std::to_string(sol.equations) + " node equations (rank " +
                 std::to_string(sol.rank) + "), " + std::to_string(sw.seconds()) + " s");
+    if (so.structure_tolerance > 0) {
+      log.verbose("sanitize: structure: " + std::to_string(sol.structure.planes) + " planes, " +
+                  std::to_string(sol.structure.vertex_rows) + " vertex ties, " +
+                  std::to_string(sol.structure.merge_rows) + " plane merges, " +
+                  std::to_string(sol.structure.near_misses) + " near misses");
+    }
     ParamMesh out = pm;
     out.chart = std::move(sol.value);
     for (std::size_t i = 0; i < out.chart.size(); ++i) out.chart_d[i] = to_double(out.chart[i]);
     ParamAnalysis pa = analyze(out);
     SeamlessCheck c = check_truly_seamless(out, pa, o.align_walls);
+    const bool structure_used =
+        so.structure_tolerance > 0 && sol.structure.vertex_rows + sol.structure.merge_rows > 0;
+    if (!c.ok() && structure_used && structure_rounds < kStructureRounds) {
+      // The ties to the structure are a refinement, never a reason to fail. A flat or flipped
+      // tet releases its tied vertex with the largest gap (the least certain tie); a bad tet
+      // without ties, or persisting failures, drop the plane merges, then the whole snapping.
+      ++structure_rounds;
+      std::vector<int> bad = c.inverted_tets;
+      bad.insert(bad.end(), c.degenerate_tets.begin(), c.degenerate_tets.end());
+      for (int f : c.unaligned_faces) bad.push_back(pm.mesh.halfface_tet(2 * f));
+      if (so.excluded_vertex.empty()) so.excluded_vertex.assign(pm.mesh.n_vertices(), 0);
+      bool released = false;
+      for (int t : bad) {
+        int pick = -1;
+        for (int v : pm.mesh.tet(t)) {
+          if (so.excluded_vertex[v] || !(sol.structure.vertex_gap[v] > 0)) continue;
+          if (pick < 0 || sol.structure.vertex_gap[v] > sol.structure.vertex_gap[pick]) pick = v;
+        }
+        if (pick < 0) continue;
+        so.excluded_vertex[pick] = 1;
+        ++rep.structure.released_vertices;
+        released = true;
+      }
+      const bool other = !c.non_seamless_faces.empty() || !c.unaligned_singular_edges.empty() ||
+                         !c.undecided_edges.empty() || !c.unaligned_feature_edges.empty();
+      if (structure_rounds == kStructureRounds - 1 || other) {
+        so.structure_tolerance = 0;
+        rep.structure.dropped = true;
+      } else if (!released || structure_rounds == kStructureRounds - 2) {
+        so.structure_merges = false;
+        rep.structure.merges_dropped = true;
+      }
+      log.info("sanitize: snapping to the structure left " + c.message() +
+               "; solving again with fewer ties");
+      continue;
+    }
     if (!c.ok()) {
       if (!c.inverted_tets.empty() || !c.degenerate_tets.empty())
         return flipped_error("sanitized map", c, ErrorCode::SanitizeFailed);
       const bool only_edges = c.non_seamless_faces.empty() && c.unaligned_faces.empty() &&
                               c.unaligned_feature_edges.empty();
-      if (round > 0 || !only_edges)
-        return failure("sanitized map fails the exact check: " + c.message(),
-                       c.non_seamless_faces.empty() ? c.unaligned_singular_edges
-                                                    : c.non_seamless_faces);
+      if (edge_rounds++ > 0 || !only_edges)
+        return failure(
+            "sanitized map fails the exact check: " + c.message(),
+            c.non_seamless_faces.empty() ? c.unaligned_singular_edges : c.non_seamless_faces);
       // Singular edges that the equations do not align (identity holonomy with a non-flat
       // angle): align them explicitly along their dominant direction and solve once more.
       std::vector<int> edges = c.unaligned_singular_edges;
@@ -148,6 +200,16 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
     rep.max_displacement_relative =
         rep.bbox_diagonal > 0 ? rep.max_displacement / rep.bbox_diagonal : 0;
     rep.double_exact = is_double_exact(out);
+    {
+      StructureReport& sr = rep.structure;
+      const StructureStats& st = sol.structure;
+      sr.planes = st.planes;
+      sr.visits = st.visits;
+      sr.truncated = st.truncated;
+      sr.near_misses = st.near_misses;
+      sr.vertex_rows = st.vertex_rows;
+      sr.merge_rows = st.merge_rows;
+    }
     rep.verification = std::move(c);
     res.mesh = std::move(out);
     res.analysis = std::move(pa);
@@ -156,19 +218,49 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
   rep.already_seamless = input_check.ok();
   rep.seconds = sw.seconds();
   log.verbose("sanitize: ran, max displacement " + sci(rep.max_displacement) + " (" +
-           sci(rep.max_displacement_relative) + " of bbox), " + std::to_string(rep.sheets()) +
-           " sheets, " + std::to_string(rep.nodes) + " nodes, " + std::to_string(rep.seconds) +
-           " s");
+              sci(rep.max_displacement_relative) + " of bbox), " + std::to_string(rep.sheets()) +
+              " sheets, " + std::to_string(rep.nodes) + " nodes, " + std::to_string(rep.seconds) +
+              " s");
   return res;
 }
 
+// An exactly seamless map from floating-point data still needs the snapping to the structure if a
+// vertex or a plane lies within the tolerance of a wall plane without being on it. A map written
+// with exact rationals (p/q tokens, e.g. the MC3D samples) is taken as its author's exact intent.
+bool near_structure(const ParamMesh& pm, const ParamAnalysis& pa, const SanitizeOptions& o) {
+  if (!(o.structure_tolerance > 0) || pm.rational_tokens) return false;
+  if (!pa.unaligned_singular_edges.empty() || !pa.undecided_edges.empty()) return false;
+  const bool near = structure_near_misses(pm, pa, o.structure_tolerance, 64) > 0;
+  if (near)
+    o.logger.verbose("sanitize: the map is truly seamless but has vertices near its wall planes");
+  return near;
+}
+
 }  // namespace
+
+// For a map that passes the check: the snapping to the structure if it has near misses; nothing
+// (an empty result) if it has none, if the snapping changes nothing, or if it fails (the map is
+// valid as it is, the snapping only a refinement).
+std::optional<SanitizeResult> snap_seamless(const ParamMesh& pm, const ParamAnalysis& pa,
+                                            const SeamlessCheck& check, const SanitizeOptions& o,
+                                            const Stopwatch& sw) {
+  if (!near_structure(pm, pa, o)) return std::nullopt;
+  auto r = run(pm, check, o, sw);
+  if (!r) {
+    o.logger.info("sanitize: snapping to the structure failed, the map is used as it is: " +
+                  r.error().message);
+    return std::nullopt;
+  }
+  if (r->mesh.chart == pm.chart) return std::nullopt;
+  return std::move(r).value();
+}
 
 Result<SanitizeResult> sanitize(const ParamMesh& pm, const SanitizeOptions& o) {
   Stopwatch sw;
   ParamAnalysis pa = analyze(pm);
   SeamlessCheck check = check_truly_seamless(pm, pa, o.align_walls);
   if (check.ok() && !o.force) {
+    if (auto snapped = snap_seamless(pm, pa, check, o, sw)) return std::move(*snapped);
     SanitizeResult res;
     res.mesh = pm;
     res.analysis = std::move(pa);
@@ -185,10 +277,13 @@ Result<SanitizeResult> sanitize(const ParamMesh& pm, const SanitizeOptions& o) {
 }
 
 std::string SanitizeSummary::line() const {
-  char buf[160];
+  char buf[240];
   if (ran) {
-    std::snprintf(buf, sizeof buf, "sanitize: ran, max displacement %.2g (%.2g of bbox), %.2f s",
-                  max_displacement, max_displacement_relative, seconds);
+    std::snprintf(buf, sizeof buf,
+                  "sanitize: ran, max displacement %.2g (%.2g of bbox), %d vertex ties and %d "
+                  "plane merges to the structure, %.2f s",
+                  max_displacement, max_displacement_relative, structure.vertex_rows,
+                  structure.merge_rows, seconds);
   } else {
     std::snprintf(buf, sizeof buf, "sanitize: skipped (already truly seamless), %.2f s", seconds);
   }
@@ -201,17 +296,24 @@ Result<SanitizeSummary> ensure_truly_seamless(ParamMesh& pm, const SanitizeOptio
   ParamAnalysis pa = analyze(pm);
   SeamlessCheck check = check_truly_seamless(pm, pa, o.align_walls);
   SanitizeSummary s;
+  std::optional<SanitizeResult> r;
   if (check.ok() && !o.force) {
-    if (analysis) *analysis = std::move(pa);
-    s.seconds = sw.seconds();
-    return s;
+    r = snap_seamless(pm, pa, check, o, sw);
+    if (!r) {
+      if (analysis) *analysis = std::move(pa);
+      s.seconds = sw.seconds();
+      return s;
+    }
+  } else {
+    auto ran = run(pm, check, o, sw);
+    if (!ran) return ran.error();
+    r = std::move(ran).value();
   }
-  auto r = run(pm, check, o, sw);
-  if (!r) return r.error();
   s.ran = true;
   s.max_displacement = r->report.max_displacement;
   s.max_displacement_relative = r->report.max_displacement_relative;
   s.seconds = r->report.seconds;
+  s.structure = r->report.structure;
   pm = std::move(r->mesh);
   if (analysis) *analysis = std::move(r->analysis);
   return s;

@@ -29,6 +29,7 @@
 // Every result is re-verified exactly; one that fails is an error, never a success.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -106,7 +107,30 @@ struct SanitizeOptions {
   /// so that the sanitized values are exactly representable as doubles (moves values by at most
   /// 2^-49 of the largest parameter). Vertices untouched by any equation keep their input values.
   bool double_grid = true;
+  /// Snapping to the structure (structure.cpp, issue 16): every vertex within
+  /// structure_tolerance x (longest parametric edge of the tet) of a plane the motorcycle walls can
+  /// follow (planes through interior singular edges, concave boundary creases, features, carried
+  /// through the whole map) is tied to it exactly, and two such planes that close together become
+  /// one, as equations of the exact system; vertices whose ties would flip a tet are released and
+  /// the system is solved again. The tracer then meets these vertices instead of cutting needles.
+  /// A map that is already truly seamless is sanitized only if it has such near misses and was
+  /// not written with exact rationals (ParamMesh::rational_tokens: taken as exact intent). 0: off.
+  double structure_tolerance = 1e-2;
+  bool structure_merges = true;
   Logger logger;
+};
+
+/// What the snapping to the structure did (SanitizeOptions::structure_tolerance).
+struct StructureReport {
+  double tolerance = 0;       ///< relative to the longest parametric edge of the tet
+  int planes = 0;             ///< distinct planes carried by the flood
+  std::int64_t visits = 0;    ///< (tet, plane) pairs of the flood
+  bool truncated = false;     ///< the flood hit its safety cap
+  int near_misses = 0;        ///< vertex copies within tolerance of a plane but not on it (input)
+  int vertex_rows = 0;        ///< vertex-on-plane equations
+  int merge_rows = 0;         ///< plane-on-plane equations
+  int released_vertices = 0;  ///< vertices untied because a tie flipped a tet
+  bool merges_dropped = false, dropped = false;  ///< fallbacks after flips
 };
 
 struct SanitizeReport {
@@ -119,18 +143,19 @@ struct SanitizeReport {
   double max_displacement = 0, max_displacement_relative = 0, bbox_diagonal = 0;
   int cut_sheets = 0, boundary_sheets = 0, feature_sheets = 0;  ///< feature: incl. wall sheets
   int sheets() const { return cut_sheets + boundary_sheets + feature_sheets; }
-  int cut_faces = 0;       ///< interior faces with a non-identity transition (after re-charting)
-  int branch_edges = 0;    ///< singular, feature and non-manifold sheet-crossing edges
-  int branches = 0;        ///< chains of branch edges between vertices with != 2 branch edges
-  int nodes = 0;           ///< vertices whose sector values enter the node system
-  int node_sectors = 0;    ///< sectors of those vertices
-  int sectors = 0;         ///< sectors of all vertices touching a sheet
-  int equations = 0;       ///< non-trivial consistency equations of the node system
-  int unknowns = 0;        ///< unknowns of the node system
-  int rank = 0;            ///< rank of the node system (free variables = unknowns - rank)
+  int cut_faces = 0;     ///< interior faces with a non-identity transition (after re-charting)
+  int branch_edges = 0;  ///< singular, feature and non-manifold sheet-crossing edges
+  int branches = 0;      ///< chains of branch edges between vertices with != 2 branch edges
+  int nodes = 0;         ///< vertices whose sector values enter the node system
+  int node_sectors = 0;  ///< sectors of those vertices
+  int sectors = 0;       ///< sectors of all vertices touching a sheet
+  int equations = 0;     ///< non-trivial consistency equations of the node system
+  int unknowns = 0;      ///< unknowns of the node system
+  int rank = 0;          ///< rank of the node system (free variables = unknowns - rank)
   int extra_edge_constraints = 0;  ///< edges aligned in a second round (see sanitize.cpp)
   bool double_exact = false;       ///< every sanitized value is exactly a double
-  double seconds = 0;  ///< of the whole call (check included)
+  StructureReport structure;
+  double seconds = 0;          ///< of the whole call (check included)
   SeamlessCheck verification;  ///< exact re-verification of the result (ok() on success)
 };
 
@@ -157,6 +182,7 @@ Result<SanitizeResult> sanitize(const ParamMesh& pm, const SanitizeOptions& opti
 struct SanitizeSummary {
   bool ran = false;
   double max_displacement = 0, max_displacement_relative = 0, seconds = 0;
+  StructureReport structure;
   /// "sanitize: ran, max displacement 3.2e-09 (1.1e-10 of bbox), 0.21 s" or
   /// "sanitize: skipped (already truly seamless), 0.05 s".
   std::string line() const;

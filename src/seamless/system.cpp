@@ -96,7 +96,7 @@ struct GraphEdge {
   int vu, vw;  // mesh vertices of u and w (-1 for a plane)
 };
 
-using Lin = std::vector<std::pair<int, std::int64_t>>;  // sorted by variable
+}  // namespace
 
 // a * sa + b * sb + (extra >= 0 ? ec * t_extra : 0)
 Lin combine(const Lin& a, int sa, const Lin& b, int sb, int extra, int ec) {
@@ -129,14 +129,6 @@ Lin combine(const Lin& a, int sa, const Lin& b, int sb, int extra, int ec) {
   }
   return out;
 }
-
-struct Expr {
-  int root = -1;
-  int sign = 1;
-  Lin lin;
-};
-
-}  // namespace
 
 SystemSolution solve_system(const ParamMesh& pm, const Working& w,
                             const std::vector<EdgeAlignment>& edge_constraints,
@@ -241,7 +233,8 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
       for (int v : m.face_vertices(f)) {
         int from = sector[corner(ta, v)], to = sector[corner(tb, v)];
         if (orientation[f]) std::swap(from, to);
-        if (seen.insert({from, to, sheet_id[f]}).second) sheet_eqs.push_back({from, to, sheet_id[f]});
+        if (seen.insert({from, to, sheet_id[f]}).second)
+          sheet_eqs.push_back({from, to, sheet_id[f]});
       }
     }
   }
@@ -296,8 +289,8 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
   }
   for (std::size_t i = 0; i < plane_keys.size(); ++i) {
     const auto [s, axis] = plane_keys[i];
-    edges.push_back({3 * s + axis, 3 * ns + plane_of_face[plane_key_face[i]], 1, -1,
-                     sector_vertex[s], -1});
+    edges.push_back(
+        {3 * s + axis, 3 * ns + plane_of_face[plane_key_face[i]], 1, -1, sector_vertex[s], -1});
   }
   for (const EdgeAlignment& a : edge_constraints) {
     const auto& ev = m.edge_vertices(a.edge);
@@ -384,7 +377,8 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
       for (int c = 0; c < 3; ++c) {
         const int node = 3 * s + c;
         const bool isolated = offset[node + 1] == offset[node];
-        node_est[node] = (isolated && identical[s] && o.keep_untouched) ? mean[s][c] : snap(mean[s][c]);
+        node_est[node] =
+            (isolated && identical[s] && o.keep_untouched) ? mean[s][c] : snap(mean[s][c]);
       }
     }
   }
@@ -417,6 +411,33 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
   for (int p = 0; p < n_planes; ++p) grow(3 * ns + p);
   for (int node = 0; node < 3 * ns; ++node) grow(node);
 
+  // --- Snapping to the structure: vertices near wall planes, nearly coincident planes.
+  StructureRows structure;
+  if (o.structure_tolerance > 0 && o.singular) {
+    std::vector<double> t_est_d(t_est.size());
+    for (std::size_t i = 0; i < t_est.size(); ++i) t_est_d[i] = t_est[i].get_d();
+    std::vector<char> none;
+    if (o.excluded_vertex.empty()) none.assign(m.n_vertices(), 0);
+    const StructureContext cx{pm,
+                              w,
+                              sector,
+                              cut,
+                              sheet_id,
+                              orientation,
+                              sheet_rotation,
+                              t_est_d,
+                              expr,
+                              o.excluded_vertex.empty() ? none : o.excluded_vertex};
+    structure = structure_rows(cx, o);
+    sol.structure = structure.stats;
+    sol.structure.vertex_gap.assign(m.n_vertices(), 0);
+    for (std::size_t i = 0; i < structure.rows.size(); ++i) {
+      const int v = structure.row_vertex[i];
+      if (v >= 0)
+        sol.structure.vertex_gap[v] = std::max(sol.structure.vertex_gap[v], structure.row_gap[i]);
+    }
+  }
+
   // --- The node system: one row per non-trivial equation off the forest.
   ExactSystem system;
   for (int i = 0; i < 3 * n_sheets; ++i) system.add_variable(t_est[i], 0);
@@ -438,6 +459,24 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
     system.add_row(std::move(row));
     if (e.vu >= 0) is_node[e.vu] = 1;
     if (e.vw >= 0) is_node[e.vw] = 1;
+  }
+  // Structure rows a == b; a root outside the forest becomes its own root.
+  for (const auto& [a, b] : structure.rows) {
+    Lin row = combine(a.lin, 1, b.lin, -1, -1, 0);
+    auto add_root = [&](int root, int coeff) {
+      if (coeff == 0) return;
+      auto [it, inserted] = root_var.try_emplace(root, system.n_variables());
+      if (inserted) system.add_variable(node_est[root], 1);
+      row.emplace_back(it->second, coeff);
+      if (expr[root].root < 0) expr[root] = {root, 1, {}};
+    };
+    if (a.root == b.root) {
+      add_root(a.root, a.sign - b.sign);
+    } else {
+      add_root(a.root, a.sign);
+      add_root(b.root, -b.sign);
+    }
+    system.add_row(std::move(row));
   }
   {
     std::vector<char> used(system.n_variables(), 0);

@@ -29,9 +29,9 @@ void expect_sanitized(const ParamMesh& exact, const ParamMesh& noisy, const Sani
   EXPECT_TRUE(c.ok()) << what << ": " << c.message();
   EXPECT_TRUE(rep.verification.ok()) << what;
   for (int t = 0; t < r.mesh.mesh.n_tets(); ++t) {
-    ASSERT_EQ(orient3d(r.mesh.param(t, 0), r.mesh.param(t, 1), r.mesh.param(t, 2),
-                       r.mesh.param(t, 3)),
-              Sign::Positive)
+    ASSERT_EQ(
+        orient3d(r.mesh.param(t, 0), r.mesh.param(t, 1), r.mesh.param(t, 2), r.mesh.param(t, 3)),
+        Sign::Positive)
         << what << ": tet " << t;
   }
   // Displacement, recomputed from the charts (no re-charting here).
@@ -55,6 +55,14 @@ void expect_sanitized(const ParamMesh& exact, const ParamMesh& noisy, const Sani
   EXPECT_TRUE(is_double_exact(r.mesh)) << what;
 }
 
+// The seamlessness part of sanitization alone (no snapping to the structure, which moves vertices
+// by up to its tolerance of the local edge length; test_structure.cpp covers it).
+SanitizeOptions seamless_only() {
+  SanitizeOptions o;
+  o.structure_tolerance = 0;
+  return o;
+}
+
 ParamMesh load(const std::string& rel) {
   auto pm = load_param_mesh(test::data_path(rel));
   EXPECT_TRUE(pm.ok()) << pm.error().message;
@@ -65,7 +73,7 @@ TEST(Sanitize, ExactTestMapsAreANoOp) {
   HEXQUANT_REQUIRE_DATA();
   for (const char* name : {"mc3d-tests/hand.hexex", "mc3d-tests/fancy_ring.hexex"}) {
     const ParamMesh pm = load(name);
-    auto r = sanitize(pm);
+    auto r = sanitize(pm, seamless_only());
     ASSERT_TRUE(r.ok()) << r.error().message;
     EXPECT_FALSE(r->report.ran);
     EXPECT_TRUE(r->report.already_seamless);
@@ -82,7 +90,7 @@ TEST(Sanitize, PerturbedHand) {
   for (double a : {1e-9, 1e-7}) {
     const ParamMesh noisy = test::perturb(exact, a, 1);
     ASSERT_FALSE(check_truly_seamless(noisy, analyze(noisy)).ok());
-    auto r = sanitize(noisy);
+    auto r = sanitize(noisy, seamless_only());
     ASSERT_TRUE(r.ok()) << r.error().message;
     expect_sanitized(exact, noisy, *r, "hand " + std::to_string(a));
     EXPECT_GT(r->report.cut_sheets, 0);
@@ -95,7 +103,7 @@ TEST(Sanitize, PerturbedFancyRing) {
   HEXQUANT_REQUIRE_DATA();
   const ParamMesh exact = load("mc3d-tests/fancy_ring.hexex");
   const ParamMesh noisy = test::perturb(exact, 1e-8, 2);
-  auto r = sanitize(noisy);
+  auto r = sanitize(noisy, seamless_only());
   ASSERT_TRUE(r.ok()) << r.error().message;
   expect_sanitized(exact, noisy, *r, "fancy_ring");
   // A ring: one cut sheet closes the chart around the hole.
@@ -105,18 +113,18 @@ TEST(Sanitize, PerturbedFancyRing) {
 TEST(Sanitize, PerturbedSamplesWithFeatures) {
   HEXQUANT_REQUIRE_DATA();
   // s01b has interior feature faces; s07c and s02c have cut sheets and feature curves.
-  for (const char* rel : {"mc3d-samples/hex-me/s01b_cube_MC.hexex",
-                          "mc3d-samples/hex-me/s07c_notch_MC.hexex",
-                          "mc3d-samples/hex-me/s02c_prism_MC.hexex"}) {
+  for (const char* rel :
+       {"mc3d-samples/hex-me/s01b_cube_MC.hexex", "mc3d-samples/hex-me/s07c_notch_MC.hexex",
+        "mc3d-samples/hex-me/s02c_prism_MC.hexex"}) {
     const ParamMesh exact = load(rel);
     const ParamMesh noisy = test::perturb(exact, 1e-8, 3);
-    auto r = sanitize(noisy);
+    auto r = sanitize(noisy, seamless_only());
     ASSERT_TRUE(r.ok()) << rel << ": " << r.error().message;
     expect_sanitized(exact, noisy, *r, rel);
     EXPECT_GT(r->report.branches, 0);
   }
   const ParamMesh s01b = load("mc3d-samples/hex-me/s01b_cube_MC.hexex");
-  auto r = sanitize(test::perturb(s01b, 1e-8, 3));
+  auto r = sanitize(test::perturb(s01b, 1e-8, 3), seamless_only());
   ASSERT_TRUE(r.ok());
   EXPECT_GT(r->report.feature_sheets, 0);
 }
@@ -139,7 +147,7 @@ TEST(Sanitize, NeedleFacesAreDecidedByTheirNeighbours) {
   for (const auto& c : cases) {
     const ParamMesh exact = load(c.file);
     const ParamMesh noisy = test::perturb(exact, c.noise, 99);
-    auto r = sanitize(noisy);
+    auto r = sanitize(noisy, seamless_only());
     ASSERT_TRUE(r.ok()) << c.file << ": " << r.error().message;
     expect_sanitized(exact, noisy, *r, c.file);
   }
@@ -152,7 +160,7 @@ TEST(Sanitize, SingularPrismsWithNoise) {
     ASSERT_EQ(v.at({false, wedges}), 3) << "the z axis: 3 interior edges of valence " << wedges;
     for (double a : {1e-9, 1e-8, 1e-7}) {
       const ParamMesh noisy = test::perturb(exact, a, 4);
-      auto r = sanitize(noisy);
+      auto r = sanitize(noisy, seamless_only());
       ASSERT_TRUE(r.ok()) << r.error().message;
       expect_sanitized(exact, noisy, *r, "prism " + std::to_string(wedges));
     }
@@ -165,7 +173,7 @@ TEST(Sanitize, BoundaryFoldIsAlignedExplicitly) {
   const ParamMesh exact = test::wedge_prism(4, 3, 2, /*slit=*/true);
   ASSERT_EQ(test::singular_valences(analyze(exact)).at({true, 4}), 2);
   const ParamMesh noisy = test::perturb(exact, 1e-7, 15);
-  auto r = sanitize(noisy);
+  auto r = sanitize(noisy, seamless_only());
   ASSERT_TRUE(r.ok()) << r.error().message;
   expect_sanitized(exact, noisy, *r, "slit prism");
   EXPECT_EQ(r->report.extra_edge_constraints, 0);
@@ -179,7 +187,7 @@ TEST(Sanitize, IdentityHolonomySingularEdgeIsAlignedInASecondRound) {
   const auto pa0 = analyze(exact);
   ASSERT_EQ(test::singular_valences(pa0).at({false, 8}), 2);
   const ParamMesh noisy = test::perturb(exact, 1e-7, 16);
-  auto r = sanitize(noisy);
+  auto r = sanitize(noisy, seamless_only());
   ASSERT_TRUE(r.ok()) << r.error().message;
   expect_sanitized(exact, noisy, *r, "8-wedge prism");
   EXPECT_EQ(r->report.extra_edge_constraints, 2);
@@ -192,7 +200,7 @@ TEST(Sanitize, ScrambledChartsWithNoise) {
     const ParamMesh exact = test::scramble(test::wedge_prism(3, 3, 2), regions, 5);
     ASSERT_TRUE(check_truly_seamless(exact, analyze(exact)).ok());
     const ParamMesh noisy = test::perturb(exact, 1e-8, 6);
-    auto r = sanitize(noisy);
+    auto r = sanitize(noisy, seamless_only());
     ASSERT_TRUE(r.ok()) << r.error().message;
     expect_sanitized(exact, noisy, *r, "scrambled " + std::to_string(regions));
   }
@@ -263,7 +271,7 @@ TEST(Sanitize, EnsureTrulySeamlessInPlace) {
 TEST(SanitizeFailure, LargeNoiseIsNotNearlySeamless) {
   const ParamMesh exact = test::box_grid(3, 3, 2);
   const ParamMesh noisy = test::perturb_local(exact, 0.1, 11);  // 1e-1 of the edge lengths
-  auto r = sanitize(noisy);
+  auto r = sanitize(noisy, seamless_only());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::SanitizeFailed);
   EXPECT_NE(r.error().message.find("input is not nearly seamless"), std::string::npos);
@@ -278,7 +286,8 @@ TEST(SanitizeFailure, RotatedFaceIsAmbiguous) {
   int t = -1;
   for (int k = 0; k < pm.mesh.n_tets() && t < 0; ++k) {
     bool interior = true;
-    for (int i = 0; i < 4; ++i) interior = interior && !pm.mesh.is_boundary_face(pm.mesh.tet_face(k, i));
+    for (int i = 0; i < 4; ++i)
+      interior = interior && !pm.mesh.is_boundary_face(pm.mesh.tet_face(k, i));
     if (interior) t = k;
   }
   ASSERT_GE(t, 0) << "a tet without boundary faces";
@@ -341,7 +350,8 @@ TEST(SanitizeFailure, SanitizedSliverFlips) {
   ASSERT_EQ(r.error().offending.size(), 8u);
   for (int t : r.error().offending) {
     int bottom = 0;
-    for (int i = 0; i < 4; ++i) bottom += pm.chart_d[4 * t + i][2] < 0.5 && pm.chart_d[4 * t + i] != Vec3d{1, 1, 1e-9};
+    for (int i = 0; i < 4; ++i)
+      bottom += pm.chart_d[4 * t + i][2] < 0.5 && pm.chart_d[4 * t + i] != Vec3d{1, 1, 1e-9};
     EXPECT_EQ(bottom, 3) << "tet " << t << " is a sliver over the bottom face";
   }
 }
