@@ -9,7 +9,7 @@ hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
 hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp generate/polycube.cpp
   generate/refine.cpp DEPS hexquant::param)
 hexquant_add_stage(trace SOURCES trace/refine_mesh.cpp trace/tracer.cpp trace/spawn.cpp
-  trace/blocks.cpp trace/complex.cpp trace/trace.cpp trace/complex_for.cpp DEPS hexquant::mc)
+  trace/blocks.cpp trace/complex.cpp trace/trace.cpp trace/complex_for.cpp trace/split.cpp DEPS hexquant::mc)
 hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp mc/build_patches.cpp
   mc/build_incidence.cpp mc/build_critical.cpp mc/queries.cpp mc/validate.cpp mc/validate_graph.cpp
   mc/vtk.cpp DEPS hexquant::param)

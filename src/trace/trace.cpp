@@ -10,6 +10,7 @@
 
 #include "core/predicates.h"
 #include "trace/blocks.h"
+#include "trace/split.h"
 #include "trace/tracer.h"
 
 namespace hexquant {
@@ -50,100 +51,6 @@ Result<bool> check_input(const ParamMesh& pm, const ParamAnalysis& pa) {
                    " is not a multiple of a quarter turn",
                pa.undecided_edges);
   return true;
-}
-
-// Spawns one seed with iso axis `axis` (block frame) from an edge of a wall face of block b and
-// traces it; tries seeds until one creates walls. For toroidal blocks without a usable edge, a
-// wall-face edge is split at the iso-value of the face's third vertex (mc.md §3, torus
-// splitting). Returns true if new walls were created.
-Result<bool> split_block(RefineMesh& rm, Tracer& tracer, const Snapshot& snap, const Blocks& bl, int b,
-                         const std::vector<int>& axes, bool self_adjacent) {
-  const ParamMesh& pm = snap.pm;
-  const TetMesh& m = pm.mesh;
-  const trace::BlockInfo& info = bl.blocks[b];
-  auto tet_axis = [&](int t, int axis) {
-    int sg = 1;
-    return bl.to_block(t).rotation.inverse().image_of_axis(axis, sg);
-  };
-  // Candidate source edges: edges of the block's wall faces, in a deterministic order.
-  std::vector<int> edges;
-  std::vector<char> seen(m.n_edges(), 0);
-  for (int t : info.tets) {
-    for (int i = 0; i < 4; ++i) {
-      if (!pm.wall_face[m.tet_face(t, i)]) continue;
-      for (int j = 0; j < 6; ++j) {
-        if (kTetEdge[j][0] == i || kTetEdge[j][1] == i) continue;
-        const int e = m.tet_edge(t, j);
-        if (!seen[e]) edges.push_back(e);
-        seen[e] = 1;
-      }
-    }
-  }
-  auto on_parallel_wall = [&](int e, int axis) {
-    for (int f : m.edge_faces(e)) {
-      if (!pm.wall_face[f]) continue;
-      for (int s = 0; s < 2; ++s) {
-        const int t = m.halfface_tet(2 * f + s);
-        if (t < 0 || bl.block_of[t] != b) continue;
-        const int d = trace::normal_dir(pm, t, m.halfface_local(2 * f + s));
-        if (d >= 0 && (trace::rotate_dir(bl.to_block(t).rotation, d) >> 1) == axis) return true;
-      }
-    }
-    return false;
-  };
-  auto attempt = [&](int rt, int a, int c, int k) -> Result<bool> {
-    tracer.clear_new_walls();
-    if (!tracer.try_spawn(rt, a, c, k)) return false;
-    auto r = tracer.trace_all();
-    if (!r) return r;
-    return !tracer.new_walls().empty();
-  };
-  for (int axis : axes) {
-    for (int e : edges) {
-      if (self_adjacent && on_parallel_wall(e, axis)) continue;
-      const int a = snap.refine_vertex[m.edge_vertices(e)[0]];
-      const int c = snap.refine_vertex[m.edge_vertices(e)[1]];
-      for (int t : m.edge_tets(e)) {
-        if (bl.block_of[t] != b) continue;
-        const int rt = snap.refine_tet[t];
-        if (!rm.alive(rt)) continue;
-        auto r = attempt(rt, a, c, tet_axis(t, axis));
-        if (!r || r.value()) return r;
-      }
-    }
-  }
-  // No usable edge: split a wall-face edge (x, y) where it meets the iso-value of the face's
-  // third corner z; the new edge (z, N) is axis-aligned by construction.
-  for (int axis : axes) {
-    for (int t : info.tets) {
-      const int rt = snap.refine_tet[t];
-      const int k = tet_axis(t, axis);
-      for (int i = 0; i < 4; ++i) {
-        if (!pm.wall_face[m.tet_face(t, i)] || !rm.alive(rt)) continue;
-        for (int x = 0; x < 4; ++x) {
-          for (int y = x + 1; y < 4; ++y) {
-            if (x == i || y == i || !rm.alive(rt)) continue;
-            const int z = 6 - i - x - y;
-            const Rational dx = rm.param(rt, z)[k] - rm.param(rt, x)[k];
-            const Rational dy = rm.param(rt, y)[k] - rm.param(rt, x)[k];
-            if (sgn(dy) == 0) continue;
-            const Rational s = dx / dy;
-            if (sgn(s) <= 0 || s >= 1) continue;
-            const int vz = rm.tet(rt)[z];
-            const int n = rm.split_edge(rt, rm.tet(rt)[x], rm.tet(rt)[y], s);
-            std::vector<int> kids;
-            rm.leaves(rt, kids);
-            for (int kid : kids) {
-              if (!rm.contains(kid, n) || !rm.contains(kid, vz)) continue;
-              auto r = attempt(kid, vz, n, k);
-              if (!r || r.value()) return r;
-            }
-          }
-        }
-      }
-    }
-  }
-  return false;
 }
 
 std::vector<int> all_axes_after(std::vector<int> axes) {
@@ -216,7 +123,7 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
       if (torus && info.torus_axis >= 0) axes.push_back(info.torus_axis);
       if (!torus) axes = info.self_axes;
       axes = all_axes_after(axes);
-      auto r = split_block(rm, tracer, snap, bl, target, axes, !torus);
+      auto r = trace::split_block(rm, tracer, snap, bl, target, axes, !torus, options.split_clearance);
       if (!r) return r.error();
       if (!r.value()) {
         if (q > 0) continue;

@@ -38,6 +38,11 @@ struct TraceOptions {
   /// Split blocks that touch themselves across a patch, arc or node by extra walls, and never let
   /// the reduction create such blocks. Default off.
   bool split_self_adjacent = false;
+  /// The plane of a splitting wall is free: one through a vertex layer is used only if no other
+  /// vertex of the block lies within split_clearance x (median longest edge of the block's tets)
+  /// of it, else a plane midway between two layers is tried first (float-born maps have vertices
+  /// near every layer, and the exact embedding would cut a needle at each). 0: first seed edge.
+  double split_clearance = 1e-2;
   /// Upper bound on splitting rounds (each adds one wall seed), a safety net against loops.
   int max_split_rounds = 10000;
   Logger logger;
