@@ -5,8 +5,19 @@
 // every perturbed mc3d-samples file and noise level, then the motorcycle complex built from the
 // file's walls and validated: success counts per noise level.
 //
+// --pipeline: every mc3d-samples file perturbed at each noise level (--levels, default 1e-9 ..
+// 1e-6) through the whole pipeline (sanitize, trace, quantize, map, mesh) at --hexes N, one child
+// process per run with a time limit (--limit seconds): valid meshes per level, failures named.
+//
 //   bench_sanitize [--reps N] [--quick] [--data DIR] [--walls]
+//   bench_sanitize --pipeline [--levels 1e-9,1e-8,1e-7,1e-6] [--hexes 1000] [--limit 300]
+//                  [--filter SUBSTR]
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -16,6 +27,7 @@
 #include <vector>
 
 #include "mc/mc.h"
+#include "pipeline/pipeline.h"
 #include "seamless/seamless.h"
 #include "seamless/synthetic.h"
 
@@ -53,11 +65,16 @@ struct Options {
   int reps = 3;
   bool quick = false;
   bool walls = false;
+  bool pipeline = false;
+  std::vector<double> levels = {1e-9, 1e-8, 1e-7, 1e-6};
+  double hexes = 1000, limit = 300;
+  std::string filter;
   std::string data = HEXQUANT_DATA_DIR;
 };
 
 void bench_check(const Options& o, std::vector<std::string> files) {
-  std::printf("\n== exact check + no-op sanitize on exact inputs (CPU seconds, median of %d) ==\n", o.reps);
+  std::printf("\n== exact check + no-op sanitize on exact inputs (CPU seconds, median of %d) ==\n",
+              o.reps);
   std::printf("%-36s %7s %9s %9s %10s %8s\n", "file", "tets", "load s", "check s", "us/tet",
               "no-op?");
   std::vector<double> per_tet;
@@ -86,8 +103,8 @@ void bench_check(const Options& o, std::vector<std::string> files) {
     std::printf("%-36s %7d %9.3f %9.3f %10.2f %8s\n", short_name(f).c_str(), n, load, m,
                 1e6 * m / n, noop ? "yes" : "NO");
   }
-  std::printf("%-36s %7s %9.2f %9.2f %10.2f   (median us/tet; check/load ratio %.2f)\n",
-              "total", "", total_load, total_check, median(per_tet),
+  std::printf("%-36s %7s %9.2f %9.2f %10.2f   (median us/tet; check/load ratio %.2f)\n", "total",
+              "", total_load, total_check, median(per_tet),
               total_load > 0 ? total_check / total_load : 0);
 }
 
@@ -97,12 +114,13 @@ struct Case {
 };
 
 void bench_sanitize(const Options& o, const std::vector<Case>& cases) {
-  std::printf("\n== sanitize perturbed maps (CPU seconds, median of %d; noise relative to the parametric "
-              "bbox; x check = time / time of the exact check) ==\n",
-              o.reps);
-  std::printf("%-24s %7s %7s %3s %8s %9s %9s %9s %6s %6s %6s %6s %6s %5s\n", "map", "tets",
-              "noise", "rc", "sec", "us/tet", "x check", "max disp", "cutf", "sheets", "branch",
-              "nodes", "eqs", "valid");
+  std::printf(
+      "\n== sanitize perturbed maps (CPU seconds, median of %d; noise relative to the parametric "
+      "bbox; x check = time / time of the exact check) ==\n",
+      o.reps);
+  std::printf("%-24s %7s %7s %3s %8s %9s %9s %9s %6s %6s %6s %6s %6s %5s\n", "map", "tets", "noise",
+              "rc", "sec", "us/tet", "x check", "max disp", "cutf", "sheets", "branch", "nodes",
+              "eqs", "valid");
   for (const Case& c : cases) {
     // The cost of the check alone, for the ratio.
     std::vector<double> tc;
@@ -151,15 +169,16 @@ void bench_sanitize(const Options& o, const std::vector<Case>& cases) {
 }
 
 void bench_scaling(const Options& o) {
-  std::printf("\n== scaling: scrambled box grids (40 chart regions), noise 1e-8 (CPU seconds, median of "
-              "%d) ==\n",
-              o.reps);
+  std::printf(
+      "\n== scaling: scrambled box grids (40 chart regions), noise 1e-8 (CPU seconds, median of "
+      "%d) ==\n",
+      o.reps);
   std::printf("%-10s %8s %9s %9s %11s %7s %6s\n", "grid", "tets", "sec", "us/tet", "vs smallest",
               "sheets", "eqs");
   double base = 0;
   for (int n : o.quick ? std::vector<int>{6, 12} : std::vector<int>{8, 16, 24}) {
-    const ParamMesh noisy = test::perturb(test::scramble(test::box_grid(n, n, n, 0.1), 40, 77),
-                                          1e-8, 5);
+    const ParamMesh noisy =
+        test::perturb(test::scramble(test::box_grid(n, n, n, 0.1), 40, 77), 1e-8, 5);
     std::vector<double> t;
     SanitizeReport rep;
     for (int r = 0; r < o.reps; ++r) {
@@ -178,8 +197,9 @@ void bench_scaling(const Options& o) {
 // Noisy copy of each file with walls -> ensure_truly_seamless(align_walls) -> MC -> validate.
 void bench_walls(const Options& o, const std::vector<std::string>& files) {
   const std::vector<double> noises = {1e-9, 1e-8, 1e-7, 1e-6};
-  std::printf("\n== auto-sanitize (walls aligned) + MC from the file's walls on perturbed dataset "
-              "files (CPU seconds; noise relative to the parametric bbox) ==\n");
+  std::printf(
+      "\n== auto-sanitize (walls aligned) + MC from the file's walls on perturbed dataset "
+      "files (CPU seconds; noise relative to the parametric bbox) ==\n");
   std::printf("%-36s %6s %7s %8s %9s %9s %6s  %s\n", "file", "tets", "noise", "sec", "us/tet",
               "max disp", "mc ok", "failure");
   std::vector<int> ok(noises.size(), 0), tried(noises.size(), 0);
@@ -222,6 +242,153 @@ void bench_walls(const Options& o, const std::vector<std::string>& files) {
     std::printf("%-8.0e %5d / %-4d %14.3f\n", noises[i], ok[i], tried[i], median(seconds[i]));
 }
 
+// --- Float-born dataset end to end -------------------------------------------------------------
+
+// One run of the whole pipeline on a noisy copy, in a child process (a time limit, and a crash
+// is a named failure, not the end of the benchmark).
+struct PipelineRun {
+  bool finished = false, valid = false;
+  std::string stage, verdict;
+  int tets_in = 0, tets = 0;
+  long long hexes = 0;
+  double ratio = 1, min_sj = 0, seconds = 0, cpu = 0, displacement = 0;
+};
+
+double children_cpu() {
+  rusage ru;
+  getrusage(RUSAGE_CHILDREN, &ru);
+  return ru.ru_utime.tv_sec + ru.ru_stime.tv_sec +
+         1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+PipelineRun run_noisy(const ParamMesh& exact, double noise, double hexes, double limit) {
+  PipelineRun out;
+  int fd[2];
+  if (pipe(fd) != 0) return out;
+  const double cpu0 = children_cpu();
+  Stopwatch sw;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    PipelineOptions po;
+    po.target_hexes = hexes;
+    ParamMesh noisy = test::perturb(exact, noise, 2024);
+    std::string line;
+    auto r = run_pipeline(std::move(noisy), po);
+    char buf[512];
+    if (!r) {
+      line = "E\t" + r.error().message;
+    } else {
+      std::snprintf(buf, sizeof buf, "R\t%d\t%d\t%d\t%lld\t%.17g\t%.17g\t%.17g\t%s\t", r->ok(),
+                    r->input_tets, r->tets,
+                    static_cast<long long>(r->mesh_report ? r->mesh ? r->mesh->n_hexes() : 0 : 0),
+                    r->min_tet_volume_ratio, r->mesh_report ? r->mesh_report->quality.min_sj : 0.0,
+                    r->sanitize_max_displacement, r->failed_stage.c_str());
+      line = buf + r->verdict;
+    }
+    for (char& ch : line)
+      if (ch == '\n') ch = ' ';
+    line += '\n';
+    ssize_t unused = write(fd[1], line.data(), line.size());
+    (void)unused;
+    close(fd[1]);
+    _exit(0);
+  }
+  close(fd[1]);
+  std::string text;
+  char buf[4096];
+  pollfd p{fd[0], POLLIN, 0};
+  for (;;) {
+    const int left = static_cast<int>(1000 * (limit - sw.seconds()));
+    if (left <= 0 || poll(&p, 1, left) <= 0) {
+      kill(pid, SIGKILL);
+      out.stage = "timeout";
+      out.verdict = "no result after " + std::to_string(static_cast<int>(limit)) + " s";
+      break;
+    }
+    const ssize_t n = read(fd[0], buf, sizeof buf);
+    if (n <= 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  out.seconds = sw.seconds();
+  out.cpu = children_cpu() - cpu0;
+  if (out.stage == "timeout") return out;
+  if (text.empty()) {
+    out.stage = "crash";
+    out.verdict = "child ended with status " + std::to_string(status);
+    return out;
+  }
+  if (text[0] == 'E') {
+    out.stage = "error";
+    out.verdict = text.substr(2, text.size() - 3);
+    return out;
+  }
+  std::vector<std::string> f;
+  std::size_t a = 2;
+  for (std::size_t b; (b = text.find('\t', a)) != std::string::npos; a = b + 1)
+    f.push_back(text.substr(a, b - a));
+  f.push_back(text.substr(a, text.size() - a - 1));
+  out.finished = true;
+  out.valid = f[0] == "1";
+  out.tets_in = std::stoi(f[1]);
+  out.tets = std::stoi(f[2]);
+  out.hexes = std::stoll(f[3]);
+  out.ratio = std::stod(f[4]);
+  out.min_sj = std::stod(f[5]);
+  out.displacement = std::stod(f[6]);
+  out.stage = f[7];
+  out.verdict = f[8];
+  return out;
+}
+
+void bench_pipeline(const Options& o, const std::vector<std::string>& files) {
+  std::printf(
+      "\n== float-born dataset end to end: noisy copy (doubles, noise relative to the "
+      "parametric bbox) -> sanitize -> trace -> quantize -> map -> mesh, N = %g ==\n",
+      o.hexes);
+  std::printf(
+      "(wall and CPU seconds of the child process, time limit %.0f s; ratio = smallest traced "
+      "tet volume / its input tet's)\n",
+      o.limit);
+  std::vector<std::vector<PipelineRun>> runs(o.levels.size());
+  for (std::size_t i = 0; i < o.levels.size(); ++i) {
+    std::printf("\n-- noise %.0e --\n", o.levels[i]);
+    std::printf("%-36s %7s %7s %6s %9s %6s %6s %7s %7s  %s\n", "file", "tets", "traced", "x",
+                "ratio", "hexes", "minSJ", "wall s", "cpu s", "result");
+    for (const auto& file : files) {
+      auto pm = load_param_mesh(file);
+      if (!pm) continue;
+      const PipelineRun r = run_noisy(*pm, o.levels[i], o.hexes, o.limit);
+      runs[i].push_back(r);
+      std::printf("%-36s %7d %7d %6.2f %9.2e %6lld %6.3f %7.2f %7.2f  %s%s%.100s\n",
+                  short_name(file).c_str(), pm->mesh.n_tets(), r.tets,
+                  r.tets_in > 0 ? static_cast<double>(r.tets) / r.tets_in : 0.0, r.ratio, r.hexes,
+                  r.min_sj, r.seconds, r.cpu, r.valid ? "valid" : ("FAILED at " + r.stage).c_str(),
+                  r.valid || r.verdict.empty() ? "" : ": ", r.valid ? "" : r.verdict.c_str());
+      std::fflush(stdout);
+    }
+  }
+  std::printf("\n%-8s %12s %10s %12s %12s %12s\n", "noise", "valid", "rate", "median x",
+              "median cpu", "min ratio");
+  for (std::size_t i = 0; i < o.levels.size(); ++i) {
+    int valid = 0;
+    std::vector<double> x, cpu;
+    double mr = 1;
+    for (const auto& r : runs[i]) {
+      valid += r.valid;
+      if (r.tets_in > 0) x.push_back(static_cast<double>(r.tets) / r.tets_in);
+      cpu.push_back(r.cpu);
+      if (r.finished) mr = std::min(mr, r.ratio);
+    }
+    const int n = static_cast<int>(runs[i].size());
+    std::printf("%-8.0e %5d / %-4d %9.1f%% %12.2f %12.2f %12.2e\n", o.levels[i], valid, n,
+                n ? 100.0 * valid / n : 0.0, median(x), median(cpu), mr);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -236,8 +403,22 @@ int main(int argc, char** argv) {
       o.walls = true;
     } else if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
       o.data = argv[++i];
+    } else if (!std::strcmp(argv[i], "--pipeline")) {
+      o.pipeline = true;
+    } else if (!std::strcmp(argv[i], "--levels") && i + 1 < argc) {
+      o.levels.clear();
+      for (char* tok = std::strtok(argv[++i], ","); tok; tok = std::strtok(nullptr, ","))
+        o.levels.push_back(std::atof(tok));
+    } else if (!std::strcmp(argv[i], "--hexes") && i + 1 < argc) {
+      o.hexes = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--limit") && i + 1 < argc) {
+      o.limit = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) {
+      o.filter = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: bench_sanitize [--reps N] [--quick] [--data DIR] [--walls]\n");
+      std::fprintf(stderr,
+                   "usage: bench_sanitize [--reps N] [--quick] [--data DIR] [--walls] [--pipeline "
+                   "[--levels a,b,..] [--hexes N] [--limit S] [--filter SUBSTR]]\n");
       return 64;
     }
   }
@@ -253,6 +434,14 @@ int main(int argc, char** argv) {
     if (fs::exists(fs::path(o.data) / f)) files.push_back((fs::path(o.data) / f).string());
   if (o.walls) {
     bench_walls(o, files);
+    return 0;
+  }
+  if (o.pipeline) {
+    std::vector<std::string> chosen;
+    for (const auto& f : files)
+      if (f.find("mc3d-samples") != std::string::npos && f.find(o.filter) != std::string::npos)
+        chosen.push_back(f);
+    bench_pipeline(o, chosen);
     return 0;
   }
   if (o.quick && files.size() > 4) files.erase(files.begin() + 2, files.end() - 2);

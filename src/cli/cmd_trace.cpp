@@ -62,6 +62,7 @@ int run_trace(const TraceCliOptions& o) {
   j["fronts"] = st.motorcycles;
   j["edge_splits"] = st.edge_splits;
   j["face_splits"] = st.face_splits;
+  j["min_volume_ratio"] = st.min_volume_ratio;
   Json stage = Json::object();
   stage["read"] = read_s;
   stage["spawn"] = st.seconds_spawn;

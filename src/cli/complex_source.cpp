@@ -83,6 +83,7 @@ void add_trace_json(Json& j, const TracedComplex& c) {
   t["fronts"] = st.motorcycles;
   t["edge_splits"] = st.edge_splits;
   t["face_splits"] = st.face_splits;
+  t["min_volume_ratio"] = st.min_volume_ratio;
   t["before_reduction"] = counts_json(st.before_reduction);
   t["after_reduction"] = counts_json(st.after_reduction);
   t["removed_patches"] = st.removed_patches;

@@ -143,6 +143,7 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
     auto c = obtain_complex(input, o);
     if (!c) return c.error();
     r.tets = c->mesh.mesh.n_tets();
+    r.min_tet_volume_ratio = c->trace.min_volume_ratio;
     r.blocks = c->mc.n_blocks();
     r.patches = c->mc.n_patches();
     r.arcs = c->mc.n_arcs();

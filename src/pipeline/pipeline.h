@@ -64,6 +64,7 @@ struct PipelineResult {
   double scale = 0;
   // Input and complex.
   int input_tets = 0, tets = 0;  // tets of the input and of the mesh the map was computed on
+  double min_tet_volume_ratio = 1;  // of the traced mesh (TraceStats::min_volume_ratio)
   bool sanitized = false;        // the sanitizer changed the map
   double sanitize_max_displacement = 0;
   int blocks = 0, patches = 0, arcs = 0, nodes = 0;

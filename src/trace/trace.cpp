@@ -53,6 +53,21 @@ Result<bool> check_input(const ParamMesh& pm, const ParamAnalysis& pa) {
   return true;
 }
 
+double volume6(const ParamMesh& pm, int t) {
+  const Vec3d a = pm.param_d(t, 0);
+  return dot(pm.param_d(t, 1) - a, cross(pm.param_d(t, 2) - a, pm.param_d(t, 3) - a));
+}
+
+double min_volume_ratio(const ParamMesh& input, const ParamMesh& refined,
+                        const std::vector<int>& input_tet) {
+  double r = 1;
+  for (int t = 0; t < refined.mesh.n_tets(); ++t) {
+    const double v = volume6(input, input_tet[t]);
+    if (v > 0) r = std::min(r, volume6(refined, t) / v);
+  }
+  return r;
+}
+
 std::vector<int> all_axes_after(std::vector<int> axes) {
   for (int a = 0; a < 3; ++a)
     if (std::find(axes.begin(), axes.end(), a) == axes.end()) axes.push_back(a);
@@ -206,6 +221,7 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
     st.after_reduction.self_adjacent_blocks = st.before_reduction.self_adjacent_blocks;
   }
   st.tets = result.mesh.mesh.n_tets();
+  st.min_volume_ratio = min_volume_ratio(input, result.mesh, result.input_tet);
   st.walls = result.mesh.n_walls();
   st.interior_walls = st.walls - result.mesh.mesh.n_boundary_faces();
   st.seconds_output = sw.seconds();

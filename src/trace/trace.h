@@ -60,6 +60,9 @@ struct TraceStats {
   int interior_walls = 0;   // wall faces that are not boundary faces
   int motorcycles = 0;      // fronts traced (popped and not stale)
   int edge_splits = 0, face_splits = 0, tet_splits = 0;
+  /// Smallest parametric volume of a refined tet relative to the input tet it lies in (1 if
+  /// nothing was split; a measurement in doubles): how thin the embedding cut its needles.
+  double min_volume_ratio = 1;
   ComplexCounts before_reduction, after_reduction;
   int toroidal_found = 0, self_adjacent_found = 0;  // blocks found (over all splitting rounds)
   int torus_splits = 0, self_adjacent_splits = 0;   // seeds spawned to split them
