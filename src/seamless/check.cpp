@@ -41,8 +41,8 @@ bool edge_aligned_everywhere(const ParamMesh& pm, int e) {
 
 std::string clause(const char* tag, const std::vector<int>& ids, const char* what,
                    const char* element) {
-  std::string s = std::string(tag) + " " + std::to_string(ids.size()) + " " + what + " (" +
-                  element + " ";
+  std::string s =
+      std::string(tag) + " " + std::to_string(ids.size()) + " " + what + " (" + element + " ";
   const std::size_t shown = std::min<std::size_t>(ids.size(), 5);
   for (std::size_t i = 0; i < shown; ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
   if (ids.size() > shown) s += ", ...";
@@ -55,17 +55,17 @@ std::string SeamlessCheck::message() const {
   if (ok()) return "truly seamless";
   std::vector<std::string> parts;
   if (!non_seamless_faces.empty())
-    parts.push_back(clause("(T)", non_seamless_faces, "interior faces without one Oct transition",
-                           "face"));
+    parts.push_back(
+        clause("(T)", non_seamless_faces, "interior faces without one Oct transition", "face"));
   if (!unaligned_faces.empty())
-    parts.push_back(clause("(B)", unaligned_faces, "boundary/feature/wall faces not axis-aligned",
-                           "face"));
+    parts.push_back(
+        clause("(B)", unaligned_faces, "boundary/feature/wall faces not axis-aligned", "face"));
   if (!unaligned_singular_edges.empty())
     parts.push_back(clause("(S)", unaligned_singular_edges,
                            "singular edges not constant in exactly two coordinates", "edge"));
   if (!undecided_edges.empty())
-    parts.push_back(clause("(S)", undecided_edges, "edges whose singularity cannot be decided",
-                           "edge"));
+    parts.push_back(
+        clause("(S)", undecided_edges, "edges whose singularity cannot be decided", "edge"));
   if (!unaligned_feature_edges.empty())
     parts.push_back(clause("(E)", unaligned_feature_edges,
                            "feature edges not constant in exactly two coordinates", "edge"));

@@ -2,9 +2,11 @@
 // Internals of the sanitization stage (not part of the public API; see seamless.h).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -21,6 +23,7 @@ struct SnapIssue {
   Kind kind = Kind::Rotation;
   int element = -1;  // face id (Rotation, Alignment) or edge id (FeatureEdge)
   double best = 0, second = 0, scale = 0;
+  double floor = 0;  // the absolute tolerance (Working::floor)
 };
 /// "rotation snapping is ambiguous at face 17 (best residual ..., second best ..., ...)".
 std::string describe(const SnapIssue& issue, const SanitizeOptions& o);
@@ -33,6 +36,12 @@ struct Working {
   std::vector<std::int8_t> rotation;  // per face: maps chart of tet(2f) into chart of tet(2f+1)
   std::vector<std::int8_t> axis;      // per face: aligned axis in the chart of tet(2f), or -1
   bool recharted = false;
+  /// Absolute floor of every per-element tolerance: SanitizeOptions::snap_absolute times the
+  /// diagonal of the parametric bounding box (noise does not shrink with the elements).
+  double floor = 0;
+  double tolerance(double relative, double scale) const {
+    return std::max(relative * scale, floor);
+  }
 };
 
 /// Snaps the rotation of every interior face and the axis of every boundary and feature face
@@ -106,13 +115,16 @@ struct Expr {
 
 struct SystemOptions {
   double identity_tolerance = 0.05;
+  double floor = 0;  // Working::floor
   bool double_grid = true;
   bool keep_untouched = true;  // isolated sectors with identical copies keep their exact value
   /// Snapping to the structure (structure.cpp): 0 disables it.
   double structure_tolerance = 0;
-  bool structure_merges = true;                 // also merge nearly coincident planes
-  const std::vector<char>* singular = nullptr;  // per edge, EdgeStructure::singular
-  std::vector<char> excluded_vertex;            // vertices never tied to a plane (after a flip)
+  bool structure_merges = true;    // also merge nearly coincident planes
+  bool structure_adaptive = true;  // choose the tolerance <= structure_tolerance from the gaps
+  const std::vector<char>* singular = nullptr;      // per edge, EdgeStructure::singular
+  std::vector<char> excluded_vertex;                // vertices never tied to a plane (after a flip)
+  std::unordered_set<std::string> excluded_merges;  // merge_key of plane pairs kept apart
   int max_planes_per_tet = 64;
 };
 
@@ -124,6 +136,7 @@ struct StructureStats {
   int vertex_rows = 0;             // vertex-on-plane equations
   int merge_rows = 0;              // plane-equals-plane equations
   int near_misses = 0;             // vertex copies within tolerance but not on the plane (input)
+  double tolerance = 0;            // the tolerance used (chosen from the gaps when adaptive)
   std::vector<double> vertex_gap;  // per vertex: largest gap of its ties (0: none)
 };
 
@@ -150,6 +163,14 @@ struct StructureRows {
   StructureStats stats;
 };
 StructureRows structure_rows(const StructureContext& cx, const SystemOptions& o);
+/// The largest tolerance tau <= largest (half-decade steps) such that no gap lies in
+/// (tau, 10 tau]: floating-point noise leaves a cluster of tiny gaps, separated by an empty decade
+/// from the distances the map's geometry has; tau sits in that decade. 0 if there is none.
+double choose_tolerance(std::vector<double> gaps, double largest);
+/// Stable identities of forms (the forest does not depend on the structure rows, so a form means
+/// the same plane in every round of solve_system).
+std::string form_key(const Expr& e);
+std::string merge_key(const Expr& a, const Expr& b);
 
 /// On an exactly seamless map: the number of vertex copies within `tolerance` (relative to the
 /// longest edge of the tet) of a wall plane but not on it, plus the pairs of distinct wall planes
@@ -167,6 +188,7 @@ struct SystemSolution {
   int sectors = 0, nodes = 0, node_sectors = 0;
   int equations = 0, unknowns = 0, rank = 0;
   StructureStats structure;
+  StructureRows structure_rows;  // the rows of the structure, for releasing ties after a flip
 };
 SystemSolution solve_system(const ParamMesh& pm, const Working& w,
                             const std::vector<EdgeAlignment>& edge_constraints,

@@ -14,7 +14,9 @@ Rotation halfface_rotation(const Working& w, int h) {
   return (h & 1) ? r.inverse() : r;
 }
 
-int halfface_in(const TetMesh& m, int f, int t) { return m.halfface_tet(2 * f) == t ? 2 * f : 2 * f + 1; }
+int halfface_in(const TetMesh& m, int f, int t) {
+  return m.halfface_tet(2 * f) == t ? 2 * f : 2 * f + 1;
+}
 
 const Vec3d& corner_d(const TetMesh& m, const Working& w, int t, int v) {
   return w.value_d[4 * static_cast<std::size_t>(t) + m.local_vertex(t, v)];
@@ -24,7 +26,8 @@ const Vec3d& corner_d(const TetMesh& m, const Working& w, int t, int v) {
 // (the opposite vertex lies on the inner side).
 int outward_sign(const TetMesh& m, const Working& w, int f, int axis) {
   const int t = m.halfface_tet(2 * f);
-  const double opposite = w.value_d[4 * static_cast<std::size_t>(t) + m.halfface_local(2 * f)][axis];
+  const double opposite =
+      w.value_d[4 * static_cast<std::size_t>(t) + m.halfface_local(2 * f)][axis];
   double plane = 0;
   for (int v : m.face_vertices(f)) plane += corner_d(m, w, t, v)[axis];
   return opposite > plane / 3 ? -1 : 1;
@@ -95,7 +98,8 @@ std::vector<SnapIssue> resolve_rotations(const ParamMesh& pm, Working& w,
     const auto faces = m.edge_faces(e);
     Rotation acc = Rotation::identity();
     for (std::size_t k = 0; k < tets.size(); ++k)
-      acc = acc * halfface_rotation(w, halfface_in(m, faces[(k + 1) % faces.size()], tets[k])).inverse();
+      acc = acc *
+            halfface_rotation(w, halfface_in(m, faces[(k + 1) % faces.size()], tets[k])).inverse();
     return acc.is_identity();
   };
   for (bool progress = true; progress;) {
@@ -169,7 +173,7 @@ std::vector<SnapIssue> resolve_alignments(const ParamMesh& pm, Working& w,
         if (!decided[g] || w.axis[g] < 0) continue;
         int sign;
         const int slot = to_f.image_of_axis(w.axis[g], sign);
-        if (!(var[i][slot] <= o.snap_tolerance * pending[i].scale)) continue;
+        if (!(var[i][slot] <= w.tolerance(o.snap_tolerance, pending[i].scale))) continue;
         if (boundary && sign * outward_sign(m, w, g, w.axis[g]) != outward_sign(m, w, f, slot))
           continue;
         ++votes[slot];  // g lies on the same plane as f would with axis `slot`
@@ -207,8 +211,8 @@ bool edge_alignment(const ParamMesh& pm, const Working& w, int e, const Sanitize
     if (c != axis) off += d[c] * d[c];
   off = std::sqrt(off);
   out = {e, t, axis};
-  issue = {SnapIssue::Kind::FeatureEdge, e, off, 0, norm(d)};
-  return off <= o.snap_tolerance * norm(d) && norm(d) > 0;
+  issue = {SnapIssue::Kind::FeatureEdge, e, off, 0, norm(d), w.floor};
+  return off <= w.tolerance(o.snap_tolerance, norm(d)) && norm(d) > 0;
 }
 
 EdgeStructure classify_edges(const ParamMesh& pm, const Working& w, const SanitizeOptions& o) {

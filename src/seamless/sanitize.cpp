@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <unordered_map>
 
 #include "seamless/detail.h"
 
@@ -67,6 +68,59 @@ Error snap_error(const std::vector<SnapIssue>& issues, const SanitizeOptions& o)
   return failure(msg, std::move(ids));
 }
 
+// After a failed check of a solution with structure rows: the tets of the failing elements release
+// the merges of the planes their vertices are tied to, or else their tied vertex with the largest
+// gap. Returns the number of released merges and vertices.
+int release_structure(const ParamMesh& pm, const SeamlessCheck& c, const SystemSolution& sol,
+                      SystemOptions& so, StructureReport& rep) {
+  const TetMesh& m = pm.mesh;
+  std::vector<int> bad = c.inverted_tets;
+  bad.insert(bad.end(), c.degenerate_tets.begin(), c.degenerate_tets.end());
+  for (int f : c.unaligned_faces) bad.push_back(m.halfface_tet(2 * f));
+  for (int e : c.unaligned_singular_edges) bad.push_back(m.edge_tets(e)[0]);
+  for (int e : c.unaligned_feature_edges) bad.push_back(m.edge_tets(e)[0]);
+  const StructureRows& sr = sol.structure_rows;
+  std::vector<std::vector<int>> ties(m.n_vertices());        // per vertex: its tie rows
+  std::unordered_map<std::string, std::vector<int>> merges;  // form -> merge rows
+  for (std::size_t i = 0; i < sr.rows.size(); ++i) {
+    if (sr.row_vertex[i] >= 0) {
+      ties[sr.row_vertex[i]].push_back(static_cast<int>(i));
+    } else {
+      merges[form_key(sr.rows[i].first)].push_back(static_cast<int>(i));
+      merges[form_key(sr.rows[i].second)].push_back(static_cast<int>(i));
+    }
+  }
+  if (so.excluded_vertex.empty()) so.excluded_vertex.assign(m.n_vertices(), 0);
+  int released = 0;
+  for (int t : bad) {
+    bool merge_released = false;
+    int pick = -1;
+    for (int v : m.tet(t)) {
+      for (int i : ties[v]) {
+        for (const Expr* f : {&sr.rows[i].first, &sr.rows[i].second}) {
+          const auto it = merges.find(form_key(*f));
+          if (it == merges.end()) continue;
+          for (int j : it->second) {
+            if (so.excluded_merges.insert(merge_key(sr.rows[j].first, sr.rows[j].second)).second) {
+              ++rep.released_merges;
+              ++released;
+              merge_released = true;
+            }
+          }
+        }
+      }
+      if (!so.excluded_vertex[v] && !ties[v].empty() &&
+          (pick < 0 || sol.structure.vertex_gap[v] > sol.structure.vertex_gap[pick]))
+        pick = v;
+    }
+    if (merge_released || pick < 0) continue;
+    so.excluded_vertex[pick] = 1;
+    ++rep.released_vertices;
+    ++released;
+  }
+  return released;
+}
+
 // Sanitizes an input that failed the check (or is forced); `pa`/`check` describe the input.
 Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check,
                            const SanitizeOptions& o, const Stopwatch& sw) {
@@ -77,6 +131,7 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
   Working w;
   w.value = pm.chart;
   w.value_d = pm.chart_d;
+  w.floor = o.snap_absolute * bbox_diagonal(pm);
   if (auto issues = snap_faces(pm, w, o); !issues.empty()) return snap_error(issues, o);
   if (o.recharts) recharts(pm, w, o.identity_tolerance);
   EdgeStructure es = classify_edges(pm, w, o);
@@ -86,6 +141,7 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
 
   SystemOptions so;
   so.identity_tolerance = o.identity_tolerance;
+  so.floor = w.floor;
   so.double_grid = o.double_grid;
   so.keep_untouched = !w.recharted;
   so.structure_tolerance = o.structure_tolerance;
@@ -106,7 +162,8 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
                 std::to_string(sol.equations) + " node equations (rank " +
                 std::to_string(sol.rank) + "), " + std::to_string(sw.seconds()) + " s");
     if (so.structure_tolerance > 0) {
-      log.verbose("sanitize: structure: " + std::to_string(sol.structure.planes) + " planes, " +
+      log.verbose("sanitize: structure: tolerance " + sci(sol.structure.tolerance) + ", " +
+                  std::to_string(sol.structure.planes) + " planes, " +
                   std::to_string(sol.structure.vertex_rows) + " vertex ties, " +
                   std::to_string(sol.structure.merge_rows) + " plane merges, " +
                   std::to_string(sol.structure.near_misses) + " near misses");
@@ -119,32 +176,18 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
     const bool structure_used =
         so.structure_tolerance > 0 && sol.structure.vertex_rows + sol.structure.merge_rows > 0;
     if (!c.ok() && structure_used && structure_rounds < kStructureRounds) {
-      // The ties to the structure are a refinement, never a reason to fail. A flat or flipped
-      // tet releases its tied vertex with the largest gap (the least certain tie); a bad tet
-      // without ties, or persisting failures, drop the plane merges, then the whole snapping.
+      // The ties to the structure are a refinement, never a reason to fail. Each element that
+      // fails the check releases the plane merges of the planes its tet's vertices are tied to
+      // (two walls that were close but distinct: merging them flattened the tets between), or
+      // else its tied vertex with the largest gap; persisting failures drop all merges, then the
+      // whole snapping.
       ++structure_rounds;
-      std::vector<int> bad = c.inverted_tets;
-      bad.insert(bad.end(), c.degenerate_tets.begin(), c.degenerate_tets.end());
-      for (int f : c.unaligned_faces) bad.push_back(pm.mesh.halfface_tet(2 * f));
-      if (so.excluded_vertex.empty()) so.excluded_vertex.assign(pm.mesh.n_vertices(), 0);
-      bool released = false;
-      for (int t : bad) {
-        int pick = -1;
-        for (int v : pm.mesh.tet(t)) {
-          if (so.excluded_vertex[v] || !(sol.structure.vertex_gap[v] > 0)) continue;
-          if (pick < 0 || sol.structure.vertex_gap[v] > sol.structure.vertex_gap[pick]) pick = v;
-        }
-        if (pick < 0) continue;
-        so.excluded_vertex[pick] = 1;
-        ++rep.structure.released_vertices;
-        released = true;
-      }
-      const bool other = !c.non_seamless_faces.empty() || !c.unaligned_singular_edges.empty() ||
-                         !c.undecided_edges.empty() || !c.unaligned_feature_edges.empty();
+      const int released = release_structure(pm, c, sol, so, rep.structure);
+      const bool other = !c.non_seamless_faces.empty() || !c.undecided_edges.empty();
       if (structure_rounds == kStructureRounds - 1 || other) {
         so.structure_tolerance = 0;
         rep.structure.dropped = true;
-      } else if (!released || structure_rounds == kStructureRounds - 2) {
+      } else if (released == 0 || structure_rounds == kStructureRounds - 2) {
         so.structure_merges = false;
         rep.structure.merges_dropped = true;
       }
@@ -203,6 +246,7 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
     {
       StructureReport& sr = rep.structure;
       const StructureStats& st = sol.structure;
+      sr.tolerance = st.tolerance;
       sr.planes = st.planes;
       sr.visits = st.visits;
       sr.truncated = st.truncated;

@@ -99,6 +99,11 @@ struct SanitizeOptions {
   /// neighbour on the same plane; only faces that no neighbour decides fail.
   double snap_tolerance = 0.05;
   double snap_margin = 10.0;
+  /// Absolute floor of the snapping and identity tolerances, relative to the diagonal of the
+  /// parametric bounding box: floating-point noise is absolute, so on a finer mesh of the same map
+  /// (or on needle faces) the per-element criteria alone would call faces too far whose best
+  /// rotation still wins by the margin. With it, a finer mesh is never harder to sanitize.
+  double snap_absolute = 2e-5;
   /// An interior face with identity rotation is continuous when every vertex moves by at most
   /// identity_tolerance * L (max norm) across it; otherwise it is a cut face with a
   /// translation-only transition (both choices give a valid map, this keeps the system small).
@@ -130,6 +135,7 @@ struct StructureReport {
   int vertex_rows = 0;        ///< vertex-on-plane equations
   int merge_rows = 0;         ///< plane-on-plane equations
   int released_vertices = 0;  ///< vertices untied because a tie flipped a tet
+  int released_merges = 0;    ///< plane merges undone because they flattened tets
   bool merges_dropped = false, dropped = false;  ///< fallbacks after flips
 };
 

@@ -27,8 +27,9 @@ std::string fmt(double x) {
 }  // namespace
 
 std::string describe(const SnapIssue& s, const SanitizeOptions& o) {
-  const std::string crit = "; criterion: best <= " + fmt(o.snap_tolerance) +
-                           " x edge length and second best >= " + fmt(o.snap_margin) + " x best";
+  const std::string crit = "; criterion: best <= max(" + fmt(o.snap_tolerance) +
+                           " x edge length, " + fmt(s.floor) +
+                           ") and second best >= " + fmt(o.snap_margin) + " x best";
   // Ambiguity (two candidates nearly as good) is the more informative diagnosis.
   const bool too_far = s.second >= o.snap_margin * s.best && s.second > 0;
   switch (s.kind) {
@@ -45,8 +46,10 @@ std::string describe(const SnapIssue& s, const SanitizeOptions& o) {
     case SnapIssue::Kind::FeatureEdge:
       return "edge " + std::to_string(s.element) +
              " must be axis-aligned (feature or singular edge) but is not nearly so (off-axis "
-             "extent " + fmt(s.best) + ", length " + fmt(s.scale) + "; criterion: off-axis <= " +
-             fmt(o.snap_tolerance) + " x length)";
+             "extent " +
+             fmt(s.best) + ", length " + fmt(s.scale) +
+             "; criterion: off-axis <= " + fmt(o.snap_tolerance) + " x length or " + fmt(s.floor) +
+             ")";
   }
   return {};
 }
@@ -86,15 +89,15 @@ std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const Sanitiz
         }
         std::sort(res.begin(), res.end());
         const double best = res[0].first, second = res[1].first;
-        const SnapIssue issue{SnapIssue::Kind::Rotation, f, best, second, scale};
-        if (!(best <= o.snap_tolerance * scale)) {
+        const SnapIssue issue{SnapIssue::Kind::Rotation, f, best, second, scale, w.floor};
+        if (!(best <= w.tolerance(o.snap_tolerance, scale))) {
           issues.push_back(issue);
         } else if (!(second >= o.snap_margin * best) || !(second > 0)) {
           // Two rotations fit a needle face nearly equally: decided by the holonomies.
           pending_rotation.push_back(issue);
           std::vector<int> candidates;
           for (const auto& [r_res, r] : res)
-            if (r_res <= o.snap_tolerance * scale) candidates.push_back(r);
+            if (r_res <= w.tolerance(o.snap_tolerance, scale)) candidates.push_back(r);
           rotation_candidates.push_back(std::move(candidates));
         }
         w.rotation[f] = static_cast<std::int8_t>(res[0].second);
@@ -111,8 +114,9 @@ std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const Sanitiz
       for (const auto& [v, c] : var) by_axis[c] = v;
       std::sort(var.begin(), var.end());
       const double scale = max_edge_length(pa);
-      const SnapIssue issue{SnapIssue::Kind::Alignment, f, var[0].first, var[1].first, scale};
-      if (!(var[0].first <= o.snap_tolerance * scale)) {
+      const SnapIssue issue{
+          SnapIssue::Kind::Alignment, f, var[0].first, var[1].first, scale, w.floor};
+      if (!(var[0].first <= w.tolerance(o.snap_tolerance, scale))) {
         issues.push_back(issue);
       } else if (!(var[1].first >= o.snap_margin * var[0].first) || !(var[1].first > 0)) {
         // Nearly constant in two coordinates (a needle face): decided by its neighbours.
@@ -175,8 +179,9 @@ void recharts(const ParamMesh& pm, Working& w, double identity_tolerance) {
           scale = std::max(scale, norm(a1 - a));
         }
         Transition step{r, {}};
-        if (!(r.is_identity() && moved <= identity_tolerance * scale)) {
-          step.translation = {from_double(tr[0] / 3), from_double(tr[1] / 3), from_double(tr[2] / 3)};
+        if (!(r.is_identity() && moved <= w.tolerance(identity_tolerance, scale))) {
+          step.translation = {from_double(tr[0] / 3), from_double(tr[1] / 3),
+                              from_double(tr[2] / 3)};
         }
         phi[t2] = step.then(phi[t]);
         seen[t2] = 1;
@@ -198,8 +203,8 @@ void recharts(const ParamMesh& pm, Working& w, double identity_tolerance) {
       w.axis[f] = static_cast<std::int8_t>(phi[ta].rotation.image_of_axis(w.axis[f], sign));
     }
     if (tb < 0) continue;
-    const Rotation r = phi[tb].rotation * Rotation::from_index(w.rotation[f]) *
-                       phi[ta].rotation.inverse();
+    const Rotation r =
+        phi[tb].rotation * Rotation::from_index(w.rotation[f]) * phi[ta].rotation.inverse();
     w.rotation[f] = static_cast<std::int8_t>(r.index());
   }
   w.recharted = true;

@@ -74,8 +74,9 @@ int ExactSystem::solve(std::vector<Rational>& values) {
   std::vector<std::pair<int, int>> pivots;  // (row, column) in elimination order
   auto coefficient = [&](int r, int c) -> const Rational* {
     const auto& row = rows_[r];
-    auto it = std::lower_bound(row.begin(), row.end(), c,
-                               [](const std::pair<int, Rational>& e, int col) { return e.first < col; });
+    auto it =
+        std::lower_bound(row.begin(), row.end(), c,
+                         [](const std::pair<int, Rational>& e, int col) { return e.first < col; });
     return (it != row.end() && it->first == c) ? &it->second : nullptr;
   };
   Rational tmp;

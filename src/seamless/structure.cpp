@@ -16,6 +16,7 @@
 // transported by the sheet transitions it crosses (Expr: sign * root + sum c_j t_j).
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <tuple>
 #include <unordered_map>
 #include <unordered_set>
@@ -52,6 +53,20 @@ double dihedral(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d) 
   return std::acos(std::clamp(dot(n1, n2) / l, -1.0, 1.0));
 }
 
+// The local edge length at each vertex: the smallest longest parametric edge of the tets around it.
+// Ties and merges are decided against it, so that a large tet next to a thin one does not tie a
+// vertex at a distance that flattens the thin one.
+template <class Value>
+std::vector<double> vertex_scales(const TetMesh& m, Value value) {
+  std::vector<double> s(m.n_vertices(), INFINITY);
+  for (int t = 0; t < m.n_tets(); ++t) {
+    double l = 0;
+    for (const auto& e : kTetEdge) l = std::max(l, norm(value(t, e[1]) - value(t, e[0])));
+    for (int v : m.tet(t)) s[v] = std::min(s[v], l);
+  }
+  return s;
+}
+
 struct PlaneState {
   int axis;
   double value;
@@ -61,7 +76,11 @@ struct PlaneState {
 class Flood {
  public:
   Flood(const StructureContext& cx, const SystemOptions& o)
-      : cx_(cx), m_(cx.pm.mesh), o_(o), planes_(m_.n_tets()), scale_(m_.n_tets(), -1) {}
+      : cx_(cx),
+        m_(cx.pm.mesh),
+        o_(o),
+        planes_(m_.n_tets()),
+        vscale_(vertex_scales(m_, [&](int t, int i) -> const Vec3d& { return value(t, i); })) {}
 
   void run() {
     seed();
@@ -82,18 +101,22 @@ class Flood {
     return r;
   }
 
+  /// Gaps (over the local edge length) of the vertex copies and plane pairs within 10 x the
+  /// tolerance of each other, not on each other: the distribution the tolerance is chosen from.
+  std::vector<double>& gaps() { return gaps_; }
+
  private:
   const Vec3d& value(int t, int i) const {
     return cx_.w.value_d[4 * static_cast<std::size_t>(t) + i];
   }
 
-  double scale(int t) {
-    if (scale_[t] < 0) {
-      double l = 0;
-      for (const auto& e : kTetEdge) l = std::max(l, norm(value(t, e[1]) - value(t, e[0])));
-      scale_[t] = l;
-    }
-    return scale_[t];
+  // Tolerance of tet t's vertex i, and of the tet (its smallest vertex tolerance).
+  double tol(int t, int i) const { return o_.structure_tolerance * vscale_[m_.tet(t)[i]]; }
+  double tol(int t) const { return std::min({tol(t, 0), tol(t, 1), tol(t, 2), tol(t, 3)}); }
+
+  bool excluded(int a, int b) const {
+    return !o_.excluded_merges.empty() &&
+           o_.excluded_merges.count(merge_key(forms_[a], forms_[b])) != 0;
   }
 
   Expr node_form(int node) const {
@@ -121,13 +144,18 @@ class Flood {
   // Adds plane (axis, value, form) to tet t: merges it with a plane of the tet within tolerance,
   // ties the tet's vertices within tolerance to it, and queues it.
   void add(int t, int axis, double value, int form) {
-    const double tol = o_.structure_tolerance * scale(t);
     std::vector<PlaneState>& ps = planes_[t];
+    const double tet_tol = tol(t);
     for (const PlaneState& p : ps) {
-      if (p.axis != axis || std::fabs(p.value - value) > tol) continue;
-      if (p.form != form && o_.structure_merges)
-        add_row(p.form, form, -1, std::fabs(p.value - value));
-      if (p.form == form || o_.structure_merges) return;
+      if (p.axis != axis) continue;
+      const double gap = std::fabs(p.value - value);
+      if (p.form != form && gap > 0 && gap <= 10 * tet_tol)
+        gaps_.push_back(gap / (tet_tol / o_.structure_tolerance));
+      if (gap > tet_tol) continue;
+      if (p.form == form) return;
+      if (!o_.structure_merges || excluded(p.form, form)) continue;  // a distinct plane
+      add_row(p.form, form, -1, std::fabs(p.value - value));
+      return;
     }
     if (stats_.visits >= static_cast<std::int64_t>(o_.max_planes_per_tet) * m_.n_tets()) {
       stats_.truncated = true;
@@ -139,10 +167,17 @@ class Flood {
     for (int i = 0; i < 4; ++i) {
       const int v = m_.tet(t)[i];
       const double gap = std::fabs(this->value(t, i)[axis] - value);
-      if (gap > tol || cx_.excluded_vertex[v]) continue;
+      if (gap > 0 && gap <= 10 * tol(t, i)) gaps_.push_back(gap / vscale_[v]);
+      if (gap > tol(t, i) || cx_.excluded_vertex[v]) continue;
       const int node = 3 * cx_.sector[4 * t + i] + axis;
       const int vf = intern(node_form(node));
       if (vf == form) continue;
+      // Two ties of one coordinate merge their planes: not for a pair whose merge was released.
+      std::vector<int>& tied = tied_[node];
+      if (std::any_of(tied.begin(), tied.end(),
+                      [&](int g) { return g != form && excluded(g, form); }))
+        continue;
+      tied.push_back(form);
       if (gap > 0) ++stats_.near_misses;
       add_row(vf, form, v, gap);
     }
@@ -194,11 +229,10 @@ class Flood {
   void spread(int t, const PlaneState& p) {
     // A vertex within tolerance counts as on the plane (it is tied to it): the plane then also
     // reaches the tets that only touch it there, as it will once the vertex is on it.
-    const double tol = o_.structure_tolerance * scale(t);
     int side[4];
     for (int i = 0; i < 4; ++i) {
       const double d = value(t, i)[p.axis] - p.value;
-      side[i] = d > tol ? 1 : (d < -tol ? -1 : 0);
+      side[i] = d > tol(t, i) ? 1 : (d < -tol(t, i) ? -1 : 0);
     }
     for (int i = 0; i < 4; ++i) {
       bool pos = false, neg = false;
@@ -242,15 +276,17 @@ class Flood {
   const TetMesh& m_;
   const SystemOptions& o_;
   std::vector<std::vector<PlaneState>> planes_;
-  std::vector<double> scale_;
+  std::vector<double> vscale_;
   std::vector<std::pair<int, int>> queue_;
   std::size_t head_ = 0;
   std::vector<Expr> forms_;
   std::unordered_map<Expr, int, ExprHash> form_id_;
   std::unordered_set<std::uint64_t> row_seen_;
+  std::unordered_map<int, std::vector<int>> tied_;  // per graph node: the plane forms it is tied to
   std::vector<std::pair<Expr, Expr>> rows_;
   std::vector<int> row_vertex_;
   std::vector<double> row_gap_;
+  std::vector<double> gaps_;
   StructureStats stats_;
 };
 
@@ -275,7 +311,8 @@ class ExactFlood {
         tol_(tolerance),
         cap_(static_cast<std::int64_t>(cap) * pm.mesh.n_tets()),
         planes_(m_.n_tets()),
-        scale_(m_.n_tets(), -1) {}
+        vscale_(vertex_scales(m_, [&](int t, int i) -> const Vec3d& { return pm.param_d(t, i); })) {
+  }
 
   int run() {
     for (int e = 0; e < m_.n_edges(); ++e) {
@@ -311,29 +348,21 @@ class ExactFlood {
   }
 
  private:
-  double scale(int t) {
-    if (scale_[t] < 0) {
-      double l = 0;
-      for (const auto& e : kTetEdge)
-        l = std::max(l, norm(pm_.param_d(t, e[1]) - pm_.param_d(t, e[0])));
-      scale_[t] = l;
-    }
-    return scale_[t];
-  }
+  double tol(int t, int i) const { return tol_ * vscale_[m_.tet(t)[i]]; }
 
   void add(int t, int axis, const Rational& c, double cd) {
-    const double tol = tol_ * scale(t);
+    const double tet_tol = std::min({tol(t, 0), tol(t, 1), tol(t, 2), tol(t, 3)});
     for (const auto& [k, q, qd] : planes_[t]) {
       if (k != axis) continue;
       if (q == c) return;
-      if (std::fabs(qd - cd) <= tol) ++misses_;
+      if (std::fabs(qd - cd) <= tet_tol) ++misses_;
     }
     if (static_cast<std::int64_t>(queue_.size()) >= cap_) return;
     planes_[t].emplace_back(axis, c, cd);
     queue_.emplace_back(t, static_cast<int>(planes_[t].size()) - 1);
     for (int i = 0; i < 4; ++i) {
       const double gap = std::fabs(pm_.param_d(t, i)[axis] - cd);
-      if (gap <= tol && compare(pm_.param(t, i)[axis], pm_.param_d(t, i)[axis], c, cd) != 0)
+      if (gap <= tol(t, i) && compare(pm_.param(t, i)[axis], pm_.param_d(t, i)[axis], c, cd) != 0)
         vertex_misses_.push_back({m_.tet(t)[i], t, axis, c});
     }
   }
@@ -428,7 +457,7 @@ class ExactFlood {
   double tol_;
   std::int64_t cap_;
   std::vector<std::vector<std::tuple<int, Rational, double>>> planes_;
-  std::vector<double> scale_;
+  std::vector<double> vscale_;
   std::vector<std::pair<int, int>> queue_;
   std::size_t head_ = 0;
   int misses_ = 0;  // pairs of distinct planes within tolerance
@@ -437,16 +466,56 @@ class ExactFlood {
 
 }  // namespace
 
+std::string form_key(const Expr& e) {
+  std::string s = std::to_string(e.root) + (e.sign > 0 ? "+" : "-");
+  for (const auto& [v, c] : e.lin) s += ";" + std::to_string(v) + ":" + std::to_string(c);
+  return s;
+}
+
+std::string merge_key(const Expr& a, const Expr& b) {
+  std::string ka = form_key(a), kb = form_key(b);
+  if (kb < ka) std::swap(ka, kb);
+  return ka + "|" + kb;
+}
+
 int structure_near_misses(const ParamMesh& pm, const ParamAnalysis& pa, double tolerance,
                           int max_planes_per_tet) {
   if (!(tolerance > 0)) return 0;
   return ExactFlood(pm, pa, tolerance, max_planes_per_tet).run();
 }
 
+double choose_tolerance(std::vector<double> gaps, double largest) {
+  std::sort(gaps.begin(), gaps.end());
+  // Half-decade steps down from the largest tolerance; the first whose next decade is empty.
+  for (double tau = largest; tau > 1e-13 * largest; tau /= std::sqrt(10.0)) {
+    const auto lo = std::upper_bound(gaps.begin(), gaps.end(), tau);
+    const auto hi = std::upper_bound(gaps.begin(), gaps.end(), 10 * tau);
+    if (lo == hi) return tau;
+  }
+  return 0;
+}
+
 StructureRows structure_rows(const StructureContext& cx, const SystemOptions& o) {
   Flood flood(cx, o);
   flood.run();
-  return flood.take();
+  const double tau = o.structure_adaptive
+                         ? choose_tolerance(std::move(flood.gaps()), o.structure_tolerance)
+                         : o.structure_tolerance;
+  if (tau == o.structure_tolerance) {
+    StructureRows r = flood.take();
+    r.stats.tolerance = tau;
+    return r;
+  }
+  StructureRows r;
+  if (tau > 0) {
+    SystemOptions narrower = o;
+    narrower.structure_tolerance = tau;
+    Flood again(cx, narrower);
+    again.run();
+    r = again.take();
+  }
+  r.stats.tolerance = tau;
+  return r;
 }
 
 }  // namespace hexquant::seamless_detail

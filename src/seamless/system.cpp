@@ -158,7 +158,7 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
         scale = std::max({scale, norm(w.value_d[corner(ta, fv[k1])] - w.value_d[ca]),
                           norm(w.value_d[corner(tb, fv[k1])] - w.value_d[cb])});
       }
-      continuous = same || diff <= o.identity_tolerance * scale;
+      continuous = same || diff <= std::max(o.identity_tolerance * scale, o.floor);
     }
     if (continuous) {
       for (int v : fv) corners.unite(corner(ta, v), corner(tb, v));
@@ -511,6 +511,8 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
     const int s = sector[c];
     sol.value[c] = {node_value[3 * s], node_value[3 * s + 1], node_value[3 * s + 2]};
   }
+
+  sol.structure_rows = std::move(structure);
 
   // --- Counts for the report.
   std::vector<int> sectors_at(m.n_vertices(), 0);

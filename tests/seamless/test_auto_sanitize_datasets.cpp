@@ -71,9 +71,9 @@ TEST(AutoSanitizeDatasets, NoisyFilesGiveTheExactComplex) {
     const auto jn = run_mc(noisy, true);
     ASSERT_FALSE(je.empty() || jn.empty()) << rel;
     EXPECT_GT(je["blocks"].get<int>(), 0) << rel;
-    for (const char* k : {"blocks", "patches", "arcs", "nodes", "singular_arcs", "singular_links",
-                          "boundary_regions", "node_kinds", "arc_kinds", "patch_kinds",
-                          "euler_characteristic"}) {
+    for (const char* k :
+         {"blocks", "patches", "arcs", "nodes", "singular_arcs", "singular_links",
+          "boundary_regions", "node_kinds", "arc_kinds", "patch_kinds", "euler_characteristic"}) {
       EXPECT_EQ(jn[k], je[k]) << rel << ": " << k;
     }
   }
@@ -117,6 +117,9 @@ TEST(AutoSanitizeDatasets, WallsAreAlignedOnlyWhenAsked) {
     ParamMesh pm = noisy;
     SanitizeOptions so;
     so.align_walls = align;
+    // The snapping to the structure ties wall vertices to their planes on its own (as a
+    // tolerance, not a requirement): off, so that only align_walls decides.
+    so.structure_tolerance = 0;
     ParamAnalysis pa;
     auto s = ensure_truly_seamless(pm, so, &pa);
     ASSERT_TRUE(s.ok()) << s.error().message;
@@ -145,8 +148,7 @@ TEST(AutoSanitizeDatasets, FlippedInputIsInvalidInput) {
   const std::string out = test::temp_dir() + "/never_written.hexex";
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"mc", "--walls-from-input", in},
-        std::vector<std::string>{"trace", in},
-        std::vector<std::string>{"igm", in, "--scale", "1"},
+        std::vector<std::string>{"trace", in}, std::vector<std::string>{"igm", in, "--scale", "1"},
         std::vector<std::string>{"sanitize", in, "-o", out}}) {
     std::vector<std::string> a = args;
     a.push_back("--json");
