@@ -44,4 +44,5 @@ hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/te
 hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/test_elimination.cpp
   igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp DEPS hexquant::igm)
 hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
-  pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)
+  pipeline/test_mesh_cli.cpp pipeline/test_float_born.cpp seamless/synthetic.cpp
+  DEPS hexquant::pipeline hexquant::generate)
