@@ -12,6 +12,12 @@
 //   bench_sanitize [--reps N] [--quick] [--data DIR] [--walls]
 //   bench_sanitize --pipeline [--levels 1e-9,1e-8,1e-7,1e-6] [--hexes 1000] [--limit 300]
 //                  [--filter SUBSTR]
+//   bench_sanitize --generated [--levels ..] [--hexes 200] [--limit 300]
+//
+// --generated: the same end-to-end run on a corpus from the generators (prism-3/5/6 scrambled,
+// random polycubes jittered, ring, box scrambled + jittered), every map written as doubles
+// with noise at each level. --limit is CPU seconds of the child (RLIMIT_CPU; the wall limit is
+// four times that, the machine may be shared).
 #include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -26,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "generate/generate.h"
 #include "mc/mc.h"
 #include "pipeline/pipeline.h"
 #include "seamless/seamless.h"
@@ -66,6 +73,7 @@ struct Options {
   bool quick = false;
   bool walls = false;
   bool pipeline = false;
+  bool generated = false;
   std::vector<double> levels = {1e-9, 1e-8, 1e-7, 1e-6};
   double hexes = 1000, limit = 300;
   std::string filter;
@@ -270,6 +278,9 @@ PipelineRun run_noisy(const ParamMesh& exact, double noise, double hexes, double
   const pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
+    // The limit is CPU time (SIGXCPU ends the child): wall time on a shared machine is noise.
+    const rlimit cpu{static_cast<rlim_t>(limit), static_cast<rlim_t>(limit) + 5};
+    setrlimit(RLIMIT_CPU, &cpu);
     PipelineOptions po;
     po.target_hexes = hexes;
     ParamMesh noisy = test::perturb(exact, noise, 2024);
@@ -299,11 +310,11 @@ PipelineRun run_noisy(const ParamMesh& exact, double noise, double hexes, double
   char buf[4096];
   pollfd p{fd[0], POLLIN, 0};
   for (;;) {
-    const int left = static_cast<int>(1000 * (limit - sw.seconds()));
+    const int left = static_cast<int>(1000 * (4 * limit - sw.seconds()));
     if (left <= 0 || poll(&p, 1, left) <= 0) {
       kill(pid, SIGKILL);
       out.stage = "timeout";
-      out.verdict = "no result after " + std::to_string(static_cast<int>(limit)) + " s";
+      out.verdict = "no result after " + std::to_string(static_cast<int>(4 * limit)) + " s wall";
       break;
     }
     const ssize_t n = read(fd[0], buf, sizeof buf);
@@ -316,6 +327,11 @@ PipelineRun run_noisy(const ParamMesh& exact, double noise, double hexes, double
   out.seconds = sw.seconds();
   out.cpu = children_cpu() - cpu0;
   if (out.stage == "timeout") return out;
+  if (text.empty() && WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU) {
+    out.stage = "timeout";
+    out.verdict = "no result after " + std::to_string(static_cast<int>(limit)) + " CPU s";
+    return out;
+  }
   if (text.empty()) {
     out.stage = "crash";
     out.verdict = "child ended with status " + std::to_string(status);
@@ -344,13 +360,67 @@ PipelineRun run_noisy(const ParamMesh& exact, double noise, double hexes, double
   return out;
 }
 
-void bench_pipeline(const Options& o, const std::vector<std::string>& files) {
+struct NamedMap {
+  std::string name;
+  ParamMesh exact;
+};
+
+void bench_pipeline(const Options& o, const std::vector<NamedMap>& maps);
+
+// The exact maps of the dataset files, loaded once.
+std::vector<NamedMap> load_maps(const std::vector<std::string>& files) {
+  std::vector<NamedMap> maps;
+  for (const auto& file : files) {
+    auto pm = load_param_mesh(file);
+    if (pm) maps.push_back({short_name(file), std::move(pm).value()});
+  }
+  return maps;
+}
+
+// Generated exact maps: every family, with the chart scrambling and the 3D jitter of
+// `hexquant generate`, at resolution 2 (a few thousand tets each).
+std::vector<NamedMap> generated_maps() {
+  struct Spec {
+    std::string name;
+    ShapeKind kind;
+    int valence, boxes;
+    bool scramble;
+    double jitter;
+    std::uint64_t seed;
+  };
+  std::vector<Spec> specs = {{"box scrambled jitter", ShapeKind::Box, 0, 0, true, 0.3, 1},
+                             {"ring", ShapeKind::Ring, 0, 0, false, 0.0, 1},
+                             {"ring jitter", ShapeKind::Ring, 0, 0, false, 0.3, 2}};
+  for (int k : {3, 5, 6})
+    specs.push_back({"prism-" + std::to_string(k) + " scrambled", ShapeKind::Prism, k, 0, true, 0.0,
+                     static_cast<std::uint64_t>(k)});
+  for (std::uint64_t seed = 1; seed <= 6; ++seed)
+    specs.push_back({"polycube " + std::to_string(seed) + (seed % 2 ? " jitter" : " scrambled"),
+                     ShapeKind::Polycube, 0, 5, seed % 2 == 0, seed % 2 ? 0.3 : 0.0, seed});
+  std::vector<NamedMap> maps;
+  for (const Spec& sp : specs) {
+    GenerateOptions g;
+    g.shape = sp.kind;
+    g.prism_valence = sp.valence;
+    g.random_boxes = sp.boxes;
+    g.resolution = 2;
+    g.seed = sp.seed;
+    g.scramble = sp.scramble;
+    g.scramble_seed = sp.seed + 100;
+    g.jitter = sp.jitter;
+    auto s = generate(g);
+    if (s) maps.push_back({sp.name, std::move(s->mesh)});
+  }
+  return maps;
+}
+
+void bench_pipeline(const Options& o, const std::vector<NamedMap>& maps) {
   std::printf(
       "\n== float-born dataset end to end: noisy copy (doubles, noise relative to the "
       "parametric bbox) -> sanitize -> trace -> quantize -> map -> mesh, N = %g ==\n",
       o.hexes);
   std::printf(
-      "(wall and CPU seconds of the child process, time limit %.0f s; ratio = smallest traced "
+      "(wall and CPU seconds of the child process, limit %.0f CPU s; ratio = smallest traced "
       "tet volume / its input tet's)\n",
       o.limit);
   std::vector<std::vector<PipelineRun>> runs(o.levels.size());
@@ -358,13 +428,11 @@ void bench_pipeline(const Options& o, const std::vector<std::string>& files) {
     std::printf("\n-- noise %.0e --\n", o.levels[i]);
     std::printf("%-36s %7s %7s %6s %9s %6s %6s %7s %7s  %s\n", "file", "tets", "traced", "x",
                 "ratio", "hexes", "minSJ", "wall s", "cpu s", "result");
-    for (const auto& file : files) {
-      auto pm = load_param_mesh(file);
-      if (!pm) continue;
-      const PipelineRun r = run_noisy(*pm, o.levels[i], o.hexes, o.limit);
+    for (const NamedMap& nm : maps) {
+      const PipelineRun r = run_noisy(nm.exact, o.levels[i], o.hexes, o.limit);
       runs[i].push_back(r);
       std::printf("%-36s %7d %7d %6.2f %9.2e %6lld %6.3f %7.2f %7.2f  %s%s%.100s\n",
-                  short_name(file).c_str(), pm->mesh.n_tets(), r.tets,
+                  nm.name.c_str(), nm.exact.mesh.n_tets(), r.tets,
                   r.tets_in > 0 ? static_cast<double>(r.tets) / r.tets_in : 0.0, r.ratio, r.hexes,
                   r.min_sj, r.seconds, r.cpu, r.valid ? "valid" : ("FAILED at " + r.stage).c_str(),
                   r.valid || r.verdict.empty() ? "" : ": ", r.valid ? "" : r.verdict.c_str());
@@ -393,6 +461,7 @@ void bench_pipeline(const Options& o, const std::vector<std::string>& files) {
 
 int main(int argc, char** argv) {
   Options o;
+  bool hexes_given = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) {
       o.reps = std::max(1, std::atoi(argv[++i]));
@@ -405,12 +474,16 @@ int main(int argc, char** argv) {
       o.data = argv[++i];
     } else if (!std::strcmp(argv[i], "--pipeline")) {
       o.pipeline = true;
+    } else if (!std::strcmp(argv[i], "--generated")) {
+      o.generated = true;
+      if (!hexes_given) o.hexes = 200;
     } else if (!std::strcmp(argv[i], "--levels") && i + 1 < argc) {
       o.levels.clear();
       for (char* tok = std::strtok(argv[++i], ","); tok; tok = std::strtok(nullptr, ","))
         o.levels.push_back(std::atof(tok));
     } else if (!std::strcmp(argv[i], "--hexes") && i + 1 < argc) {
       o.hexes = std::atof(argv[++i]);
+      hexes_given = true;
     } else if (!std::strcmp(argv[i], "--limit") && i + 1 < argc) {
       o.limit = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) {
@@ -418,7 +491,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_sanitize [--reps N] [--quick] [--data DIR] [--walls] [--pipeline "
-                   "[--levels a,b,..] [--hexes N] [--limit S] [--filter SUBSTR]]\n");
+                   "[--levels a,b,..] [--hexes N] [--limit S] [--filter SUBSTR]] [--generated]\n");
       return 64;
     }
   }
@@ -441,7 +514,14 @@ int main(int argc, char** argv) {
     for (const auto& f : files)
       if (f.find("mc3d-samples") != std::string::npos && f.find(o.filter) != std::string::npos)
         chosen.push_back(f);
-    bench_pipeline(o, chosen);
+    bench_pipeline(o, load_maps(chosen));
+    return 0;
+  }
+  if (o.generated) {
+    std::vector<NamedMap> maps;
+    for (NamedMap& nm : generated_maps())
+      if (nm.name.find(o.filter) != std::string::npos) maps.push_back(std::move(nm));
+    bench_pipeline(o, maps);
     return 0;
   }
   if (o.quick && files.size() > 4) files.erase(files.begin() + 2, files.end() - 2);
