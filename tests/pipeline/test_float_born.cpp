@@ -5,10 +5,11 @@
 // so that tracing meets existing vertices instead of cutting needles.
 #include <gtest/gtest.h>
 
-#include <string>
+#include <cstdio>
 
 #include "generate/generate.h"
 #include "pipeline/pipeline.h"
+#include "seamless/seamless.h"
 #include "seamless/synthetic.h"
 
 namespace hexquant {
@@ -47,7 +48,8 @@ TEST(FloatBorn, NoisyGeneratedMapsGiveValidMeshes) {
     const ParamMesh exact = generated(c);
     ASSERT_GT(exact.mesh.n_tets(), 0) << c.name;
     for (double noise : {1e-9, 1e-6}) {
-      const std::string what = std::string(c.name) + ", noise " + std::to_string(noise);
+      char what[64];
+      std::snprintf(what, sizeof what, "%s, noise %.0e", c.name, noise);
       ParamMesh noisy = test::perturb(exact, noise, 31);
       ASSERT_NE(noisy.chart, exact.chart) << what;  // the input really is off the exact map
       PipelineOptions o;
@@ -62,6 +64,28 @@ TEST(FloatBorn, NoisyGeneratedMapsGiveValidMeshes) {
       EXPECT_TRUE(r->igm->report.valid_igm) << what;
       EXPECT_LE(r->tets, 2 * r->input_tets) << what;
       EXPECT_GT(r->min_tet_volume_ratio, 0) << what;
+    }
+  }
+}
+
+// Floating-point noise is absolute (relative to the map, not to the elements): a finer mesh of the
+// same map with the same noise must never be harder to sanitize (issue 16: the fandisk at 1e-7
+// failed at refine level 2 with "rotation snapping is too far").
+TEST(FloatBorn, AFinerMeshOfTheSameMapIsNeverHarder) {
+  const ParamMesh exact = generated(Case{"prism-5 scrambled", ShapeKind::Prism, 5, true, 0.0});
+  for (int levels : {0, 1, 2}) {
+    auto fine = refine(exact, levels);
+    ASSERT_TRUE(fine.ok()) << fine.error().message;
+    for (double noise : {1e-7, 1e-6}) {
+      char what[64];
+      std::snprintf(what, sizeof what, "refine %d, noise %.0e", levels, noise);
+      const ParamMesh noisy = test::perturb(*fine, noise, 17);
+      auto r = sanitize(noisy);
+      ASSERT_TRUE(r.ok()) << what << ": " << r.error().message;
+      EXPECT_TRUE(r->report.verification.ok()) << what;
+      EXPECT_TRUE(check_truly_seamless(r->mesh, analyze(r->mesh)).ok()) << what;
+      EXPECT_EQ(test::singular_valences(analyze(r->mesh)), test::singular_valences(analyze(*fine)))
+          << what;
     }
   }
 }
