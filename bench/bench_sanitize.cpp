@@ -13,6 +13,11 @@
 //   bench_sanitize --pipeline [--levels 1e-9,1e-8,1e-7,1e-6] [--hexes 1000] [--limit 300]
 //                  [--filter SUBSTR]
 //   bench_sanitize --generated [--levels ..] [--hexes 200] [--limit 300]
+//   bench_sanitize --refined [--filter SUBSTR] [--levels ..]
+//
+// --refined: sanitize alone on a dataset file (default the 2012 fandisk) refined 0, 1, 2 times
+// with the same noise (relative to the parametric bbox), with and without the absolute floor
+// of the snapping tolerances (SanitizeOptions::snap_absolute): CPU seconds and us per tet.
 //
 // --generated: the same end-to-end run on a corpus from the generators (prism-3/5/6 scrambled,
 // random polycubes jittered, ring, box scrambled + jittered), every map written as doubles
@@ -73,7 +78,7 @@ struct Options {
   bool quick = false;
   bool walls = false;
   bool pipeline = false;
-  bool generated = false;
+  bool generated = false, refined = false;
   std::vector<double> levels = {1e-9, 1e-8, 1e-7, 1e-6};
   double hexes = 1000, limit = 300;
   std::string filter;
@@ -457,6 +462,35 @@ void bench_pipeline(const Options& o, const std::vector<NamedMap>& maps) {
   }
 }
 
+void bench_refined(const Options& o, const std::string& file) {
+  auto pm = load_param_mesh(file);
+  if (!pm) return;
+  std::printf("\n== sanitize on %s refined (CPU seconds; noise relative to the bbox) ==\n",
+              short_name(file).c_str());
+  std::printf("%-6s %8s %7s %8s %9s %9s %9s  %s\n", "levels", "tets", "noise", "floor", "sec",
+              "us/tet", "max disp", "result");
+  for (int levels : {0, 1, 2}) {
+    auto fine = refine(*pm, levels);
+    if (!fine) continue;
+    for (double noise : o.levels) {
+      const ParamMesh noisy = test::perturb(*fine, noise, 2024);
+      for (double floor : {SanitizeOptions{}.snap_absolute, 0.0}) {
+        SanitizeOptions so;
+        so.snap_absolute = floor;
+        CpuTimer sw;
+        auto r = sanitize(noisy, so);
+        const double sec = sw.seconds();
+        const int n = noisy.mesh.n_tets();
+        std::printf("%-6d %8d %7.0e %8.0e %9.3f %9.2f %9.2e  %.100s\n", levels, n, noise, floor,
+                    sec, 1e6 * sec / n, r ? r->report.max_displacement_relative : 0.0,
+                    r ? (r->report.verification.ok() ? "truly seamless" : "NOT VERIFIED")
+                      : r.error().message.c_str());
+        std::fflush(stdout);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -474,6 +508,8 @@ int main(int argc, char** argv) {
       o.data = argv[++i];
     } else if (!std::strcmp(argv[i], "--pipeline")) {
       o.pipeline = true;
+    } else if (!std::strcmp(argv[i], "--refined")) {
+      o.refined = true;
     } else if (!std::strcmp(argv[i], "--generated")) {
       o.generated = true;
       if (!hexes_given) o.hexes = 200;
@@ -515,6 +551,15 @@ int main(int argc, char** argv) {
       if (f.find("mc3d-samples") != std::string::npos && f.find(o.filter) != std::string::npos)
         chosen.push_back(f);
     bench_pipeline(o, load_maps(chosen));
+    return 0;
+  }
+  if (o.refined) {
+    const std::string want = o.filter.empty() ? "Singularity-Restricted_Field_fandisk" : o.filter;
+    for (const auto& f : files)
+      if (f.find(want) != std::string::npos) {
+        bench_refined(o, f);
+        break;
+      }
     return 0;
   }
   if (o.generated) {
