@@ -38,7 +38,8 @@ hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.
   DEPS hexquant::extract hexquant::param)
 hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp seamless/test_cli_auto_sanitize.cpp
-  seamless/test_auto_sanitize_datasets.cpp DEPS hexquant::seamless hexquant::generate)
+  seamless/test_auto_sanitize_datasets.cpp seamless/test_structure.cpp DEPS hexquant::seamless
+  hexquant::generate)
 hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp trace/test_complex_for.cpp
   trace/test_mc_trace_cli.cpp DEPS hexquant::trace hexquant::generate hexquant::quantize hexquant::io)
 hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/test_quantize.cpp
@@ -49,6 +50,7 @@ hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/te
   igm/test_stress_sample.cpp
   DEPS hexquant::igm hexquant::generate)
 hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
-  pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)
+  pipeline/test_mesh_cli.cpp pipeline/test_float_born.cpp seamless/synthetic.cpp
+  DEPS hexquant::pipeline hexquant::generate)
 hexquant_add_test(hexmesh SOURCES hexmesh/test_hexmesh.cpp hexmesh/test_requantize.cpp
   DEPS hexquant::hexmesh hexquant::extract hexquant::generate)

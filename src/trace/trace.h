@@ -39,6 +39,11 @@ struct TraceOptions {
   /// Split blocks that touch themselves across a patch, arc or node by extra walls, and never let
   /// the reduction create such blocks. Default off.
   bool split_self_adjacent = false;
+  /// The plane of a splitting wall is free: one through a vertex layer is used only if no other
+  /// vertex of the block lies within split_clearance x (median longest edge of the block's tets)
+  /// of it, else a plane midway between two layers is tried first (float-born maps have vertices
+  /// near every layer, and the exact embedding would cut a needle at each). 0: first seed edge.
+  double split_clearance = 1e-2;
   /// Upper bound on splitting rounds (each adds one wall seed), a safety net against loops.
   int max_split_rounds = 10000;
   Logger logger;
@@ -56,6 +61,9 @@ struct TraceStats {
   int interior_walls = 0;   // wall faces that are not boundary faces
   int motorcycles = 0;      // fronts traced (popped and not stale)
   int edge_splits = 0, face_splits = 0, tet_splits = 0;
+  /// Smallest parametric volume of a refined tet relative to the input tet it lies in (1 if
+  /// nothing was split; a measurement in doubles): how thin the embedding cut its needles.
+  double min_volume_ratio = 1;
   ComplexCounts before_reduction, after_reduction;
   int toroidal_found = 0, self_adjacent_found = 0;  // blocks found (over all splitting rounds)
   int torus_splits = 0, self_adjacent_splits = 0;   // seeds spawned to split them
