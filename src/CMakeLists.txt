@@ -22,7 +22,7 @@ hexquant_add_stage(igm
 hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
   extract/pieces.cpp extract/structure.cpp extract/distance.cpp extract/writers.cpp
   DEPS hexquant::igm)
-hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
+hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp quantize/linear_form.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp

@@ -23,12 +23,20 @@ struct Row {
   std::int64_t rhs = 0;
 };
 
+/// At least one of the alternatives (rows "sum >= rhs") holds. Encoded with one binary per
+/// alternative and a big-M derived from the variable bounds (finite bounds are imposed around the
+/// targets while disjunctions exist; see IqpOptions::disjunction_bound).
+struct Disjunction {
+  std::vector<Row> alternatives;
+};
+
 struct IntegerProgram {
   static constexpr std::int64_t kUnbounded = std::numeric_limits<std::int64_t>::max();
   std::vector<double> target;              // t_a
   std::vector<double> weight;              // w_a > 0
   std::vector<std::int64_t> lower, upper;  // -kUnbounded / kUnbounded for none
   std::vector<Row> rows;
+  std::vector<Disjunction> disjunctions;
   int n_vars() const { return static_cast<int>(target.size()); }
 };
 
@@ -37,6 +45,11 @@ struct IqpOptions {
   double relative_gap = 0;          // 0: prove optimality
   std::vector<std::int64_t> start;  // optional warm start (may violate new rows)
   int window = 2;                   // initial secants cover [floor(t) - window, ceil(t) + window]
+  /// With disjunctions, every variable is also bounded to [t - B, t + B] (B >= this value) so that
+  /// the big-M of each alternative is finite. The bound never changes the optimum: if the optimum
+  /// F of the bounded program exceeds B^2 the program is re-solved with B = ceil(sqrt(F)) + 1
+  /// (any point outside the box has objective > B^2 >= F).
+  double disjunction_bound = 0;
 };
 
 struct IqpResult {
@@ -48,6 +61,7 @@ struct IqpResult {
   double bound = 0;      // best lower bound proven by the solver
   double gap = 0;        // (objective - bound) / max(1, |objective|)
   int milp_solves = 0;
+  int binaries = 0;  // of the last MILP (one per disjunction alternative)
   int secant_rows = 0;
   double seconds = 0;
   std::string status;
@@ -57,8 +71,10 @@ IqpResult solve_iqp(const IntegerProgram& program, const IqpOptions& options);
 
 /// Value of the objective at x (exact in the sense of double evaluation of the quadratic).
 double iqp_objective(const IntegerProgram& program, const std::vector<std::int64_t>& x);
-/// True if x satisfies every row and bound exactly (integer arithmetic).
+/// True if x satisfies every row, disjunction and bound exactly (integer arithmetic).
 bool iqp_feasible(const IntegerProgram& program, const std::vector<std::int64_t>& x,
                   int* first_violated_row = nullptr);
+bool row_holds(const Row& row, const std::vector<std::int64_t>& x);
+bool disjunction_holds(const Disjunction& d, const std::vector<std::int64_t>& x);
 
 }  // namespace hexquant::quantize_detail

@@ -150,8 +150,6 @@ QCharts build_qcharts(const MotorcycleComplex& mc, const PositionIndex& index,
   return q;
 }
 
-namespace {
-
 // Box of halfpatch hp in the input chart of block b = halfpatch_block(hp) (inner block for the
 // outside of a boundary patch).
 void patch_box_in_block(const MotorcycleComplex& mc, HalfPatchId hp, BlockId& b, Vec3Q& lo,
@@ -169,8 +167,6 @@ void patch_box_in_block(const MotorcycleComplex& mc, HalfPatchId hp, BlockId& b,
     }
   }
 }
-
-}  // namespace
 
 IBox patch_qbox(const MotorcycleComplex& mc, const PositionIndex& index, const QCharts& q,
                 HalfPatchId hp) {

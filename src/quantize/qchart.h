@@ -79,6 +79,10 @@ struct QCharts {
 QCharts build_qcharts(const MotorcycleComplex& mc, const PositionIndex& index,
                       const std::vector<std::int64_t>& length);
 
+/// Input-chart box [lo, hi] of halfpatch hp in block b = halfpatch_block(hp) (for the outside of a
+/// boundary patch: its inner block).
+void patch_box_in_block(const MotorcycleComplex& mc, HalfPatchId hp, BlockId& b, Vec3Q& lo,
+                        Vec3Q& hi);
 /// q-rectangle of halfpatch hp in the q-chart of halfpatch_block(hp) (for the outside of a
 /// boundary patch: in the chart of its inner block).
 IBox patch_qbox(const MotorcycleComplex& mc, const PositionIndex& index, const QCharts& q,

@@ -33,6 +33,10 @@ struct QuantizeOptions {
   /// Lazy constraints of types (ii)-(iv). Switching them off leaves only (7), (8), (10): an
   /// ablation that shows what the validity constraints prevent (results may be invalid).
   bool lazy_constraints = true;
+  /// Separation as the exact disjunction along each witness path ("the two boxes are disjoint in
+  /// some axis", one binary per alternative) instead of the single sufficient row (11), which also
+  /// excludes valid quantizations (separation past an entity's end, reversed orientation).
+  bool exact_separation = true;
   int max_iterations = 200;  // lazy-constraint rounds
   Logger logger;
 };
@@ -44,6 +48,7 @@ struct QuantizeConstraintCounts {
   int link = 0;          // (10), type (i)
   int separation = 0;    // (11), type (ii), added lazily
   int topology = 0;      // (12), types (iii) and (iv)
+  int checker = 0;       // exact cuts from violations only the independent checker found
 };
 
 struct Quantization {
@@ -55,6 +60,7 @@ struct Quantization {
   bool optimal = false;    // proven optimal IQP solution (within the time limit)
   double gap = 0;          // relative optimality gap when not proven optimal
   int iterations = 0;      // solves of the IQP
+  int checker_rounds = 0;  // iterations whose violations only the independent checker found
   QuantizeConstraintCounts constraints;
   int zero_arcs = 0, negative_arcs = 0;
   std::string solver_status;

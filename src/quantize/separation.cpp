@@ -9,9 +9,11 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 #include <set>
 
+#include "quantize/linear_form.h"
 #include "quantize/separation.h"
 
 namespace hexquant::quantize_detail {
@@ -33,13 +35,29 @@ struct State {
 struct StartBox {
   IBox box;
   int axis_mask = 0;  // axes along which c extends (for rho-perp)
+  // Where the box comes from, to rebuild it as linear forms: an arc of c walked from `state` in
+  // direction `dir`, a patch `hp` of c in the block of `state`, or the node of `state`.
+  int state = -1;
+  int arc = -1;
+  Dir dir = kNoDir;
+  HalfPatchId hp;
+};
+
+// The box of a critical element at a search state, as the checker of a conflict sees it: an arc
+// walked from the state's node in direction dir, or a patch in the state's block.
+struct ElementAt {
+  int state = -1;
+  int arc = -1;
+  Dir dir = kNoDir;
+  HalfPatchId hp;
 };
 
 class Forest {
  public:
   Forest(const McIndex& ix, const EntityIndex& ent, const QCharts& q,
-         const std::vector<std::int64_t>& len, int entity, Dir d, int root_node, int root_sector)
-      : ix_(ix), mc_(ix.mc), ent_(ent), q_(q), len_(len), c_(entity), d_(d) {
+         const std::vector<std::int64_t>& len, BlockForms& forms, int entity, Dir d, int root_node,
+         int root_sector)
+      : ix_(ix), mc_(ix.mc), ent_(ent), q_(q), len_(len), forms_(forms), c_(entity), d_(d) {
     for (HalfArcId ha : ent.entities[c_].halfarcs) own_arcs_.insert(ha.arc().idx);
     for (PatchId p : ent.entities[c_].patches)
       for (const auto& loop : mc_.patch(p).loops)
@@ -94,20 +112,28 @@ class Forest {
   void collect_start();
   bool check_conflicts(int state, LazyRow& row) const;
   std::vector<IBox> shared_boxes(int other) const;
-  bool make_row(int state, int other_entity, int other_axis_mask, LazyRow& row) const;
+  bool make_row(int state, int other_entity, int other_axis_mask, const ElementAt& tip,
+                const std::vector<int>& start_boxes, LazyRow& row) const;
+  LinVec delta_form(int state) const;
+  std::optional<Disjunction> exact_separation(const ElementAt& tip,
+                                              const std::vector<int>& start_boxes) const;
+  LinBox element_form(const ElementAt& e) const;
 
   const McIndex& ix_;
   const MotorcycleComplex& mc_;
   const EntityIndex& ent_;
   const QCharts& q_;
   const std::vector<std::int64_t>& len_;
+  BlockForms& forms_;
   int c_;
   Dir d_;
   std::set<int> own_arcs_;
   std::vector<State> roots_;
   std::vector<State> states_;
   std::vector<int> root_states_;
-  std::map<int, IVec> root_delta_;  // q-position of every node of c in the start chart
+  // Every arc of c walked while collecting I(c), with its box in the start chart (a node or arc
+  // of c can occur at several places of the start chart: cyclic links, regions around a handle).
+  std::vector<std::pair<int, IBox>> own_arc_boxes_;
   std::vector<StartBox> start_boxes_;
   IBox hull_;
 };
@@ -205,7 +231,6 @@ void Forest::collect_start() {
     for (int ti : settle_node(si, false)) {
       root_states_.push_back(ti);
       const State s = states_[ti];
-      root_delta_.emplace(s.node, s.delta);
       for_arc_moves(s, [&](int arc, Dir dir, int node, int sector) {
         if (!own_arcs_.count(arc) || dir == negate_dir(d_)) return;
         State n = s;
@@ -216,8 +241,10 @@ void Forest::collect_start() {
         n.dir = dir;
         n.free = true;
         n.pred = ti;
+        own_arc_boxes_.push_back({arc, IBox::span(s.delta, n.delta)});
         if (e.kind == Entity::Kind::Link && ent_.arc_link[arc] == c_) {
-          start_boxes_.push_back({IBox::span(s.delta, n.delta), 1 << dir_axis(dir)});
+          start_boxes_.push_back(
+              {IBox::span(s.delta, n.delta), 1 << dir_axis(dir), ti, arc, dir, {}});
         }
         if (settled.count(node)) return;
         states_.push_back(n);
@@ -233,14 +260,15 @@ void Forest::collect_start() {
             if (ent_.patch_region[hp.patch().idx] != c_) continue;
             const IBox pb = patch_qbox(mc_, ix_.positions, q_, hp);
             if (!pb.intersects(IBox::point(here))) continue;
-            start_boxes_.push_back({to_start(s, pb), 7 & ~(1 << dir_axis(d_))});
+            start_boxes_.push_back({to_start(s, pb), 7 & ~(1 << dir_axis(d_)), ti, -1, kNoDir, hp});
           }
         }
       }
     }
   }
   if (start_boxes_.empty()) {
-    for (int ti : root_states_) start_boxes_.push_back({IBox::point(states_[ti].delta), 0});
+    for (int ti : root_states_)
+      start_boxes_.push_back({IBox::point(states_[ti].delta), 0, ti, -1, kNoDir, {}});
   }
   hull_ = start_boxes_[0].box;
   for (const StartBox& b : start_boxes_) {
@@ -251,7 +279,73 @@ void Forest::collect_start() {
   }
 }
 
-bool Forest::make_row(int state, int other_entity, int other_axis_mask, LazyRow& row) const {
+LinVec Forest::delta_form(int state) const {
+  LinVec f;
+  for (int s = state; s >= 0; s = states_[s].pred)
+    if (states_[s].arc >= 0) f += LinVec::step(states_[s].dir, states_[s].arc);
+  return f;
+}
+
+LinBox Forest::element_form(const ElementAt& e) const {
+  const State& s = states_[e.state];
+  const LinVec here = delta_form(e.state);
+  if (e.arc >= 0) {
+    const LinVec there = here + LinVec::step(e.dir, e.arc);
+    return dir_sign(e.dir) > 0 ? LinBox{here, there} : LinBox{there, here};
+  }
+  if (!e.hp.is_valid()) return {here, here};
+  // to_start of the patch's box: move the state's node occurrence to the origin, rotate, move.
+  const LinVec origin = forms_.of(block_of(s))[occurrence(s)];
+  const LinBox pb = forms_.patch_box(e.hp);
+  return LinBox{pb.lo - origin, pb.hi - origin}.rotated(s.rot).moved(here);
+}
+
+// The exact version of (11) for one conflict: the elements of c met and the tip's element are
+// disjoint boxes (as linear forms along this path) in some axis. Row (11) implies it (both boxes
+// are points along rho-perp there); it also admits separation along the entities' own axes past
+// their ends, and the reversed orientation. None if it is not violated now (the forms assume the
+// orientation of the input map).
+std::optional<Disjunction> Forest::exact_separation(const ElementAt& tip,
+                                                    const std::vector<int>& start_boxes) const {
+  // The elements of c met form one box: their hull, with each face taken from the element that
+  // is outermost now (for consecutive arcs of a straight link this is their union).
+  const LinBox t = element_form(tip);
+  LinBox c;
+  for (int k = 0; k < 3; ++k) {
+    std::int64_t lo = 0, hi = 0;
+    bool first = true;
+    for (int b : start_boxes) {
+      const StartBox& sb = start_boxes_[b];
+      const LinBox e = element_form({sb.state, sb.arc, sb.dir, sb.hp});
+      const std::int64_t l = e.lo.v[k].eval(len_), h = e.hi.v[k].eval(len_);
+      if (first || l < lo) {
+        lo = l;
+        c.lo.v[k] = e.lo.v[k];
+      }
+      if (first || h > hi) {
+        hi = h;
+        c.hi.v[k] = e.hi.v[k];
+      }
+      first = false;
+    }
+  }
+  // Alternatives the current lengths miss by more than one unit (a face of one box deep inside
+  // the other) are left out: the perpendicular ones of (11) and separation past an end where
+  // the boxes merely touch are all at distance one, and in every dataset result a unit
+  // alternative was the one used even when the deep ones were allowed.
+  Disjunction d;
+  for (const Row& r : separation_alternatives(c, t)) {
+    std::int64_t v = 0;
+    for (std::size_t i = 0; i < r.vars.size(); ++i) v += r.coeffs[i] * len_[r.vars[i]];
+    if (v >= r.rhs) return std::nullopt;
+    if (v == r.rhs - 1) d.alternatives.push_back(r);
+  }
+  if (d.alternatives.empty()) return std::nullopt;
+  return d;
+}
+
+bool Forest::make_row(int state, int other_entity, int other_axis_mask, const ElementAt& tip,
+                      const std::vector<int>& start_boxes, LazyRow& row) const {
   int c_mask = 0;
   for (const StartBox& b : start_boxes_) c_mask |= b.axis_mask;
   const int perp = 7 & ~(c_mask | other_axis_mask);
@@ -279,6 +373,7 @@ bool Forest::make_row(int state, int other_entity, int other_axis_mask, LazyRow&
   }
   row.what = ent_.entities[c_].name + " / " + ent_.entities[other_entity].name + " along " +
              std::to_string(dir_of_arc.size()) + " arcs";
+  if (auto d = exact_separation(tip, start_boxes)) row.exact.push_back(std::move(*d));
   if (std::getenv("HEXQUANT_DEBUG_ROWS")) {
     row.what += " [d " + std::string(dir_name(d_)) + "; path";
     for (int s = state; s >= 0; s = states_[s].pred) {
@@ -296,21 +391,18 @@ bool Forest::make_row(int state, int other_entity, int other_axis_mask, LazyRow&
 // contact inside these is an incidence of the complex, not a collapse (paper Sec. 5.3.2, D1 u D2).
 std::vector<IBox> Forest::shared_boxes(int other) const {
   std::vector<IBox> out;
-  for (const auto& [node, delta] : root_delta_) {
-    const auto& es = ent_.node_entities[node];
-    if (std::find(es.begin(), es.end(), other) != es.end()) out.push_back(IBox::point(delta));
+  for (int ti : root_states_) {
+    const auto& es = ent_.node_entities[states_[ti].node];
+    if (std::find(es.begin(), es.end(), other) != es.end())
+      out.push_back(IBox::point(states_[ti].delta));
   }
   const Entity& o = ent_.entities[other];
-  for (int a : own_arcs_) {
+  for (const auto& [a, box] : own_arc_boxes_) {
     bool on_other = ent_.arc_link[a] == other;
     if (o.kind == Entity::Kind::Region)
       for (PatchId p : mc_.arc(ArcId(a)).patches)
         on_other = on_other || ent_.patch_region[p.idx] == other;
-    if (!on_other) continue;
-    const auto f = root_delta_.find(mc_.arc(ArcId(a)).from.idx);
-    const auto t = root_delta_.find(mc_.arc(ArcId(a)).to.idx);
-    if (f != root_delta_.end() && t != root_delta_.end())
-      out.push_back(IBox::span(f->second, t->second));
+    if (on_other) out.push_back(box);
   }
   return out;
 }
@@ -321,12 +413,15 @@ bool Forest::check_conflicts(int si, LazyRow& row) const {
   const Block& blk = mc_.block(b);
   const int o = occurrence(s);
   if (o < 0) return false;
-  // A contact of c' with I(c) outside the places where c and c' meet in the complex.
+  // The elements of c whose box meets `box` outside the places where c and c' meet in the
+  // complex (empty: no conflict).
   auto meets_c = [&](const IBox& box, int other) {
-    if (!box.intersects(hull_)) return false;
+    std::vector<int> met;
+    if (!box.intersects(hull_)) return met;
     std::vector<IBox> shared;
     bool have_shared = false;
-    for (const StartBox& sb : start_boxes_) {
+    for (int i = 0; i < static_cast<int>(start_boxes_.size()); ++i) {
+      const StartBox& sb = start_boxes_[i];
       if (!sb.box.intersects(box)) continue;
       if (!have_shared) {
         shared = shared_boxes(other);
@@ -335,9 +430,9 @@ bool Forest::check_conflicts(int si, LazyRow& row) const {
       const IBox s = sb.box.intersection(box);
       bool explained = false;
       for (const IBox& sh : shared) explained = explained || sh.contains(s);
-      if (!explained) return true;
+      if (!explained) met.push_back(i);
     }
-    return false;
+    return met;
   };
   // Arcs of other links at this node, not parallel to d.
   for (auto [k, end] : ix_.occurrence_arcs[b.idx][o]) {
@@ -347,7 +442,9 @@ bool Forest::check_conflicts(int si, LazyRow& row) const {
     const Dir dir = rotate_dir(s.rot, end == 0 ? ba.dir : negate_dir(ba.dir));
     if (dir_axis(dir) == dir_axis(d_)) continue;
     const IBox box = IBox::span(s.delta, s.delta + scaled_dir(dir, len_[ba.arc.idx]));
-    if (meets_c(box, e) && make_row(si, e, 1 << dir_axis(dir), row)) return true;
+    const std::vector<int> met = meets_c(box, e);
+    if (!met.empty() && make_row(si, e, 1 << dir_axis(dir), {si, ba.arc.idx, dir, {}}, met, row))
+      return true;
   }
   // Patches of other regions through this node whose normal is parallel to d.
   const IVec here = q_.blocks[b.idx].node_position[o];
@@ -358,7 +455,8 @@ bool Forest::check_conflicts(int si, LazyRow& row) const {
       if (e < 0 || e == c_) continue;
       const IBox pb = patch_qbox(mc_, ix_.positions, q_, hp);
       if (!pb.intersects(IBox::point(here))) continue;
-      if (meets_c(to_start(s, pb), e) && make_row(si, e, 7 & ~(1 << dir_axis(d_)), row))
+      const std::vector<int> met = meets_c(to_start(s, pb), e);
+      if (!met.empty() && make_row(si, e, 7 & ~(1 << dir_axis(d_)), {si, -1, kNoDir, hp}, met, row))
         return true;
     }
   }
@@ -503,6 +601,7 @@ std::vector<LazyRow> find_separation_violations(const McIndex& index, const Enti
                                                 const QCharts& q,
                                                 const std::vector<std::int64_t>& length) {
   std::vector<LazyRow> rows;
+  BlockForms forms(index);
   for (int c = 0; c < static_cast<int>(entities.entities.size()); ++c) {
     const Entity& e = entities.entities[c];
     if (e.kind == Entity::Kind::Link && e.halfarcs.empty()) continue;
@@ -513,7 +612,7 @@ std::vector<LazyRow> find_separation_violations(const McIndex& index, const Enti
       if (std::getenv("HEXQUANT_DEBUG_FOREST"))
         std::fprintf(stderr, "FOREST %s d=%s root n%d s%d\n", e.name.c_str(), dir_name(st.d),
                      st.node, st.sector);
-      Forest forest(index, entities, q, length, c, st.d, st.node, st.sector);
+      Forest forest(index, entities, q, length, forms, c, st.d, st.node, st.sector);
       LazyRow row;
       if (forest.run(row)) rows.push_back(std::move(row));
     }

@@ -19,12 +19,24 @@ namespace hexquant::quantize_detail {
 struct LazyRow {
   Row row;
   std::string what;
+  /// The exact statement along the witness path (separation rows): each disjunction says one
+  /// element of c and the element of c' reached are disjoint boxes. Row (11) implies all of them
+  /// where it applies; empty if they could not be formed.
+  std::vector<Disjunction> exact;
 };
 
 /// One violation per (entity, direction) at most: the first conflict of each forest.
 std::vector<LazyRow> find_separation_violations(const McIndex& index, const EntityIndex& entities,
                                                 const QCharts& q,
                                                 const std::vector<std::int64_t>& length);
+
+/// Type (ii) contacts the independent checker (check_quantization's zero-distance flood) finds,
+/// one per pair of entities (at most max_rows), each as the exact cut that removes its witness:
+/// the boxes the flood intersected have an empty common intersection. The solver uses these when
+/// its own discovery finds nothing but the checker still rejects the quantization.
+std::vector<LazyRow> find_checker_violations(const McIndex& index, const EntityIndex& entities,
+                                             const QCharts& q,
+                                             const std::vector<std::int64_t>& length, int max_rows);
 
 /// A closed halfarc path with the directions of its arcs in one chart transported along it.
 struct GeneratorCycle {

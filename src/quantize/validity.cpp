@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <set>
 
 #include "quantize/entities.h"
+#include "quantize/linear_form.h"
 #include "quantize/quantize.h"
 #include "quantize/separation.h"
 
@@ -23,6 +25,7 @@ using namespace quantize_detail;
 struct Element {
   int entity = -1;
   int block_arc = -1;  // for arcs of links: index into Block::arcs
+  HalfPatchId hp;      // for patches of regions
   BlockId block;
   IBox box;             // in the block's q-chart
   std::set<int> nodes;  // MC nodes of the element
@@ -77,6 +80,7 @@ std::vector<Element> collect_elements(const McIndex& ix, const EntityIndex& ent,
         Element el;
         el.entity = e;
         el.block = BlockId(b);
+        el.hp = hp;
         el.box = patch_qbox(mc, ix.positions, q, hp);
         el.axes = 7 & ~(1 << dir_axis(side));
         for (const auto& loop : mc.patch(hp.patch()).loops)
@@ -170,6 +174,165 @@ bool in_span(const IBox& s, const IVec& p, int axes) {
   return true;
 }
 
+// One contact found by the flood: element x's zero-distance region, carried through the patches
+// `hops` (in order, starting in x's block), meets element y.
+struct Contact {
+  const Element* x = nullptr;
+  const Element* y = nullptr;
+  std::vector<HalfPatchId> hops;
+};
+
+class ContactSearch {
+ public:
+  ContactSearch(const McIndex& ix, const EntityIndex& ent, const QCharts& q,
+                const std::vector<std::int64_t>& len)
+      : ix_(ix),
+        mc_(ix.mc),
+        ent_(ent),
+        q_(q),
+        len_(len),
+        elements_(collect_elements(ix, ent, q, len)),
+        lp_(link_params(mc_, ent, len)) {
+    in_block_.resize(mc_.n_blocks());
+    for (int i = 0; i < static_cast<int>(elements_.size()); ++i)
+      in_block_[elements_[i].block.idx].push_back(i);
+  }
+  /// Calls f(contact) for every contact not explained by shared elements; stops when f returns
+  /// false.
+  template <class F>
+  void run(F&& f) const;
+
+ private:
+  bool legit(const Element& x, const Element& y, const IBox& here, const QMap& map) const;
+
+  const McIndex& ix_;
+  const MotorcycleComplex& mc_;
+  const EntityIndex& ent_;
+  const QCharts& q_;
+  const std::vector<std::int64_t>& len_;
+  std::vector<Element> elements_;
+  std::vector<LinkParam> lp_;
+  std::vector<std::vector<int>> in_block_;
+};
+
+bool ContactSearch::legit(const Element& x, const Element& y, const IBox& here,
+                          const QMap& map) const {
+  const IBox back = map.inverse().apply(here);
+  const int common_x = x.axes & rotate_mask(map.inverse().r, y.axes);
+  const int common_y = y.axes & rotate_mask(map.r, x.axes);
+  for (const IVec& p : shared_points(ix_, ent_, q_, lp_, x, y.entity))
+    if (in_span(back, p, common_x)) return true;
+  for (const IVec& p : shared_points(ix_, ent_, q_, lp_, y, x.entity))
+    if (in_span(here, p, common_y)) return true;
+  return false;
+}
+
+template <class F>
+void ContactSearch::run(F&& f) const {
+  struct Item {
+    BlockId block;
+    IBox box;
+    QMap map;
+    std::vector<HalfPatchId> hops;
+  };
+  for (const Element& x : elements_) {
+    std::set<std::pair<int, IBox>> seen{{x.block.idx, x.box}};
+    std::vector<Item> stack{{x.block, x.box, QMap{}, {}}};
+    while (!stack.empty()) {
+      const Item it = std::move(stack.back());
+      stack.pop_back();
+      for (int yi : in_block_[it.block.idx]) {
+        const Element& y = elements_[yi];
+        if (y.entity == x.entity || !y.box.intersects(it.box)) continue;
+        if (legit(x, y, y.box.intersection(it.box), it.map)) continue;
+        if (!f(Contact{&x, &y, it.hops})) return;
+      }
+      const Block& blk = mc_.block(it.block);
+      for (int side = 0; side < 6; ++side) {
+        for (HalfPatchId hp : blk.sides[side]) {
+          const BlockId nb = halfpatch_block(mc_, hp.opposite());
+          if (!nb.is_valid()) continue;
+          const IBox pr = patch_qbox(mc_, ix_.positions, q_, hp);
+          if (!pr.intersects(it.box)) continue;
+          const QTransition t = patch_qtransition(mc_, ix_.positions, q_, hp);
+          const IBox nf = pr.intersection(it.box).rotated(t.rotation).moved(t.translation);
+          if (!seen.insert({nb.idx, nf}).second) continue;
+          Item next{nb, nf, it.map.then(t), it.hops};
+          next.hops.push_back(hp);
+          stack.push_back(std::move(next));
+        }
+      }
+    }
+  }
+}
+
+// The exact cut for one contact: the boxes the flood intersected (x's element, every patch it
+// passed, y's element), brought into x's block chart as linear forms, must have an empty common
+// intersection; for axis-aligned boxes that is "some box ends below another one in some axis".
+// Alternatives the current lengths miss by more than one unit are left out unless none is at
+// one unit (as for the discovery's disjunctions).
+Disjunction contact_cut(const McIndex& ix, BlockForms& forms, const Contact& c,
+                        const std::vector<std::int64_t>& len) {
+  const MotorcycleComplex& mc = ix.mc;
+  auto element_box = [&](const Element& e) {
+    if (e.hp.is_valid()) return forms.patch_box(e.hp);
+    const BlockArc& ba = mc.block(e.block).arcs[e.block_arc];
+    const LinVec from = forms.of(e.block)[ix.arc_ends[e.block.idx][e.block_arc][0]];
+    const LinVec to = from + LinVec::step(ba.dir, ba.arc.idx);
+    return dir_sign(ba.dir) > 0 ? LinBox{from, to} : LinBox{to, from};
+  };
+  Rotation r;  // accumulated map x's chart -> current block's chart: p -> r p + t
+  LinVec t;
+  auto back = [&](const LinBox& b) {  // current block chart -> x's chart
+    LinVec mt;
+    mt -= t;
+    return b.moved(mt).rotated(r.inverse());
+  };
+  std::vector<LinBox> boxes{element_box(*c.x)};
+  BlockId b = c.x->block;
+  for (HalfPatchId hp : c.hops) {
+    boxes.push_back(back(forms.patch_box(hp)));
+    const Transition tr = halfpatch_transition(mc, hp);
+    BlockId pb;
+    Vec3Q lo, hi;
+    patch_box_in_block(mc, hp, pb, lo, hi);
+    const BlockId nb = halfpatch_block(mc, hp.opposite());
+    const int o0 = ix.positions.find(pb, lo), o1 = ix.positions.find(nb, tr.apply(lo));
+    LinVec step;
+    if (o0 >= 0 && o1 >= 0) step = forms.of(nb)[o1] - rotate(tr.rotation, forms.of(pb)[o0]);
+    t = rotate(tr.rotation, t) + step;
+    r = tr.rotation * r;
+    b = nb;
+  }
+  boxes.push_back(back(element_box(*c.y)));
+  std::vector<std::pair<std::int64_t, Row>> alts;
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    for (std::size_t j = 0; j < boxes.size(); ++j) {
+      if (i == j) continue;
+      for (int k = 0; k < 3; ++k) {
+        const LinForm f = boxes[i].lo.v[k] - boxes[j].hi.v[k];  // box i above box j: f >= 1
+        if (f.is_zero()) continue;
+        Row row;
+        row.rhs = 1;
+        for (const auto& [a, coef] : f.c) {
+          row.vars.push_back(a);
+          row.coeffs.push_back(static_cast<int>(coef));
+        }
+        alts.push_back({f.eval(len), std::move(row)});
+      }
+    }
+  std::int64_t best = std::numeric_limits<std::int64_t>::min();
+  for (const auto& [v, row] : alts) best = std::max(best, v);
+  Disjunction d;
+  if (best >= 1) return d;  // the forms disagree with the flood: no cut (reported by the caller)
+  const std::int64_t keep = best == 0 ? 0 : best;
+  std::set<std::pair<std::vector<int>, std::vector<int>>> seen;
+  for (auto& [v, row] : alts)
+    if (v == keep && seen.insert({row.vars, row.coeffs}).second)
+      d.alternatives.push_back(std::move(row));
+  return d;
+}
+
 }  // namespace
 
 std::int64_t quantized_hexes(const MotorcycleComplex& mc, const std::vector<std::int64_t>& length) {
@@ -247,70 +410,13 @@ QuantizationCheck check_quantization(const MotorcycleComplex& mc,
     }
   }
   // (ii) contacts between distinct critical entities in the zero-distance regions.
-  const std::vector<Element> elements = collect_elements(ix, ent, q, len);
-  std::vector<std::vector<int>> elements_in_block(mc.n_blocks());
-  for (int i = 0; i < static_cast<int>(elements.size()); ++i)
-    elements_in_block[elements[i].block.idx].push_back(i);
-  const std::vector<LinkParam> lp = link_params(mc, ent, len);
   std::set<std::pair<int, int>> reported;
-  for (int xi = 0; xi < static_cast<int>(elements.size()); ++xi) {
-    const Element& x = elements[xi];
-    std::set<std::pair<int, IBox>> seen;
-    std::vector<std::tuple<BlockId, IBox, QMap, std::string>> stack{
-        {x.block, x.box, QMap{}, std::to_string(x.block.idx)}};
-    seen.insert({x.block.idx, x.box});
-    while (!stack.empty()) {
-      auto [b, f, map, chain] = stack.back();
-      stack.pop_back();
-      for (int yi : elements_in_block[b.idx]) {
-        const Element& y = elements[yi];
-        if (y.entity == x.entity || !y.box.intersects(f)) continue;
-        const IBox here = y.box.intersection(f);
-        const IBox back = map.inverse().apply(here);
-        const int common_x = x.axes & rotate_mask(map.inverse().r, y.axes);
-        const int common_y = y.axes & rotate_mask(map.r, x.axes);
-        bool legit = false;
-        for (const IVec& p : shared_points(ix, ent, q, lp, x, y.entity))
-          legit = legit || in_span(back, p, common_x);
-        for (const IVec& p : shared_points(ix, ent, q, lp, y, x.entity))
-          legit = legit || in_span(here, p, common_y);
-        if (legit) continue;
-        if (std::getenv("HEXQUANT_DEBUG_CHECK")) {
-          auto bs = [](const IBox& b) {
-            return "[" + std::to_string(b.lo[0]) + "," + std::to_string(b.lo[1]) + "," +
-                   std::to_string(b.lo[2]) + " .. " + std::to_string(b.hi[0]) + "," +
-                   std::to_string(b.hi[1]) + "," + std::to_string(b.hi[2]) + "]";
-          };
-          std::string sh;
-          for (const IVec& p : shared_points(ix, ent, q, lp, x, y.entity)) sh += bs(IBox::point(p));
-          std::fprintf(stderr,
-                       "DBG %s (block %d box %s) vs %s (block %d box %s) here %s back %s shared %s "
-                       "chain %s\n",
-                       x.name.c_str(), x.block.idx, bs(x.box).c_str(), y.name.c_str(), b.idx,
-                       bs(y.box).c_str(), bs(here).c_str(), bs(back).c_str(), sh.c_str(),
-                       chain.c_str());
-        }
-        valid = false;
-        const auto key = std::minmax(x.entity, y.entity);
-        if (reported.insert(key).second) fail(x.name + " and " + y.name + " coincide (type ii)");
-      }
-      const Block& blk = mc.block(b);
-      for (int side = 0; side < 6; ++side) {
-        for (HalfPatchId hp : blk.sides[side]) {
-          const BlockId nb = halfpatch_block(mc, hp.opposite());
-          if (!nb.is_valid()) continue;
-          const IBox pr = patch_qbox(mc, ix.positions, q, hp);
-          if (!pr.intersects(f)) continue;
-          const QTransition t = patch_qtransition(mc, ix.positions, q, hp);
-          const IBox nf = pr.intersection(f).rotated(t.rotation).moved(t.translation);
-          if (seen.insert({nb.idx, nf}).second)
-            stack.push_back(
-                {nb, nf, map.then(t),
-                 chain + " -p" + std::to_string(hp.patch().idx) + "-> " + std::to_string(nb.idx)});
-        }
-      }
-    }
-  }
+  ContactSearch(ix, ent, q, len).run([&](const Contact& c) {
+    valid = false;
+    const auto key = std::minmax(c.x->entity, c.y->entity);
+    if (reported.insert(key).second) fail(c.x->name + " and " + c.y->name + " coincide (type ii)");
+    return true;
+  });
   // (iii), (iv) generator cycles (12).
   for (const LazyRow& r : find_topology_violations(mc, generator_cycles(ix, ent), len)) {
     valid = false;
@@ -320,4 +426,26 @@ QuantizationCheck check_quantization(const MotorcycleComplex& mc,
   return out;
 }
 
+namespace quantize_detail {
+
+std::vector<LazyRow> find_checker_violations(const McIndex& ix, const EntityIndex& ent,
+                                             const QCharts& q,
+                                             const std::vector<std::int64_t>& length,
+                                             int max_rows) {
+  std::vector<LazyRow> out;
+  BlockForms forms(ix);
+  std::set<std::pair<int, int>> pairs;
+  ContactSearch(ix, ent, q, length).run([&](const Contact& c) {
+    if (!pairs.insert(std::minmax(c.x->entity, c.y->entity)).second) return true;
+    LazyRow row;
+    row.what = c.x->name + " / " + c.y->name + " (found by the checker after " +
+               std::to_string(c.hops.size()) + " patches)";
+    row.exact.push_back(contact_cut(ix, forms, c, length));
+    out.push_back(std::move(row));
+    return static_cast<int>(out.size()) < max_rows;
+  });
+  return out;
+}
+
+}  // namespace quantize_detail
 }  // namespace hexquant
