@@ -25,7 +25,8 @@ target_compile_definitions(bench_trace PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOUR
 
 # bench_quantize: Table 1 (coarsest quantization per value range) and ms per arc.
 add_executable(bench_quantize bench_quantize.cpp)
-target_link_libraries(bench_quantize PRIVATE hexquant::quantize hexquant_flags)
+target_link_libraries(bench_quantize PRIVATE hexquant::quantize hexquant::trace hexquant::seamless
+  hexquant::generate hexquant_flags)
 target_compile_definitions(bench_quantize PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # igm stage: rounding baseline over the dataset (bench/bench_igm.cpp).
 add_executable(bench_igm bench_igm.cpp)

@@ -114,6 +114,7 @@ int run_mesh(const MeshCliOptions& o) {
       q["zero_arcs"] = r->quantization->zero_arcs;
       q["negative_arcs"] = r->quantization->negative_arcs;
       q["iterations"] = r->quantization->iterations;
+      q["checker_rounds"] = r->quantization->checker_rounds;
       q["path_constraints"] = r->path_constraints;
       j["quantization"] = q;
     }

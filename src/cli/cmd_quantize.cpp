@@ -33,21 +33,23 @@ int run_quantize(const QuantizeCliOptions& o) {
   if (!pm) return report_error(pm.error(), o.common);
   Json sanitized;
   if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized); rc != kOk) return rc;
-  if (o.source.walls_from_input && !pm->has_walls) return report_error(no_walls_error(o.input), o.common);
+  if (o.source.walls_from_input && !pm->has_walls)
+    return report_error(no_walls_error(o.input), o.common);
   auto tc = motorcycle_complex_for(*pm, complex_source(o.source, log));
   if (!tc) return report_error(tc.error(), o.common);
   *pm = ParamMesh{};
   const MotorcycleComplex& mc = tc->mc;
   // The quantizer requires a valid complex; stored walls can be wrong, traced ones must not be.
   if (const McValidation v = validate(mc, tc->mesh, tc->analysis); !v.ok()) {
-    return report_error(
-        make_error(tc->traced ? ErrorCode::StageFailed : ErrorCode::InvalidInput,
-                   o.input + ": the motorcycle complex is not valid (" + std::to_string(v.n_failures) +
-                       " failures, first: " + v.failures.front() + ")"),
-        o.common);
+    return report_error(make_error(tc->traced ? ErrorCode::StageFailed : ErrorCode::InvalidInput,
+                                   o.input + ": the motorcycle complex is not valid (" +
+                                       std::to_string(v.n_failures) +
+                                       " failures, first: " + v.failures.front() + ")"),
+                        o.common);
   }
   if (!o.source.write_walls.empty()) {
-    if (auto w = write_walls_file(o.source.write_walls, tc->mesh); !w) return report_error(w.error(), o.common);
+    if (auto w = write_walls_file(o.source.write_walls, tc->mesh); !w)
+      return report_error(w.error(), o.common);
   }
   const double seconds_complex = total.seconds();
   QuantizeOptions qo;
@@ -92,6 +94,7 @@ int run_quantize(const QuantizeCliOptions& o) {
   j["zero_arcs"] = q->zero_arcs;
   j["negative_arcs"] = q->negative_arcs;
   j["iterations"] = q->iterations;
+  j["checker_rounds"] = q->checker_rounds;
   j["objective"] = q->objective;
   j["optimal"] = q->optimal;
   j["gap"] = q->gap;
@@ -106,6 +109,7 @@ int run_quantize(const QuantizeCliOptions& o) {
   c["link"] = q->constraints.link;
   c["separation"] = q->constraints.separation;
   c["topology"] = q->constraints.topology;
+  c["checker"] = q->constraints.checker;
   j["constraints"] = c;
   j["seconds_complex"] = seconds_complex;
   j["seconds_setup"] = q->seconds_setup;

@@ -179,7 +179,7 @@ Result<std::vector<LazyRow>> violations(const Context& c, const std::vector<std:
       rows = find_topology_violations(c.mc, c.cycles, x);
       family = Family::Topology;
     }
-    if (rows.empty()) {
+    if (rows.empty() && c.options.certify) {
       rows = find_checker_violations(c.ix, c.ent, q, x, 32);
       family = Family::Checker;
     }
@@ -223,7 +223,8 @@ Result<IqpResult> lazy_loop(const Context& c, IntegerProgram& p, std::vector<Laz
                               ") and no constraint removes the contact");
       }
       log.verbose("  + " + lr.what);
-      const bool use_exact = (exact || family == Family::Checker) && !lr.exact.empty() &&
+      const bool use_exact = (exact || family == Family::Checker || lr.row.vars.empty()) &&
+                             !lr.exact.empty() &&
                              std::all_of(lr.exact.begin(), lr.exact.end(),
                                          [&](const Disjunction& d) { return satisfiable(p, d); });
       if (!use_exact && lr.row.vars.empty()) {

@@ -37,6 +37,9 @@ struct QuantizeOptions {
   /// some axis", one binary per alternative) instead of the single sufficient row (11), which also
   /// excludes valid quantizations (separation past an entity's end, reversed orientation).
   bool exact_separation = true;
+  /// Run the independent checker on every solution discovery accepts and turn what it still
+  /// finds into exact cuts (checker rounds). Off only to measure what discovery alone misses.
+  bool certify = true;
   int max_iterations = 200;  // lazy-constraint rounds
   Logger logger;
 };

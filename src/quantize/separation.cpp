@@ -413,8 +413,9 @@ bool Forest::check_conflicts(int si, LazyRow& row) const {
   const Block& blk = mc_.block(b);
   const int o = occurrence(s);
   if (o < 0) return false;
-  // The elements of c whose box meets `box` outside the places where c and c' meet in the
-  // complex (empty: no conflict).
+  // The elements of c whose box meets `box` (an element of c') outside the places where c and c'
+  // meet in the complex, i.e. outside the image of c n c' (empty: no conflict; paper Sec. 5.3.2:
+  // a contact inside D1 u D2 is a legitimate collapse).
   auto meets_c = [&](const IBox& box, int other) {
     std::vector<int> met;
     if (!box.intersects(hull_)) return met;
