@@ -39,6 +39,7 @@ hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cp
 hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp trace/test_complex_for.cpp
   trace/test_mc_trace_cli.cpp DEPS hexquant::trace hexquant::generate hexquant::quantize hexquant::io)
 hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/test_quantize.cpp
+  quantize/test_coarsest_cli.cpp
   DEPS hexquant::quantize hexquant::generate)
 hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/test_elimination.cpp
   igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp DEPS hexquant::igm)

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 // hexquant mesh IN.hexex -o OUT.mesh: the whole pipeline (src/pipeline) in one command.
+#include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 
 #include "cli/common.h"
 #include "cli/extract_report.h"
@@ -12,7 +15,9 @@ namespace {
 struct MeshCliOptions {
   CommonOptions common;
   std::string input, output, igm_output;
-  double hexes = 0, scale = 0;
+  double hexes = 0, scale = -1;  // scale < 0: not given (1)
+  bool coarsest = false;
+  double coarsest_max = 20000;
   std::string range = "integer", quantizer = "qgp";
   bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
   bool require_positive = false;
@@ -23,6 +28,64 @@ ArcRange parse_range(const std::string& r) {
   return r == "positive"      ? ArcRange::Positive
          : r == "nonnegative" ? ArcRange::NonNegative
                               : ArcRange::Integer;
+}
+
+// --coarsest: the coarsest hex mesh that passes every check. s = 0 first (the paper's maximal
+// coarseness; qgp only); if its map or mesh fails, the smallest target N found by searching
+// upward in log N from 1 (doubling) and then bisecting between the last failing and the first
+// passing target (find_coarsest_valid, which assumes validity monotone in N). Every evaluation is
+// reported in `report`; the result is the passing run of smallest N, else the s = 0 (or last) run.
+Result<PipelineResult> run_coarsest(const ParamMesh& pm, const PipelineOptions& po, double max_n,
+                                    const Logger& log, Json& report) {
+  Json evals = Json::array();
+  std::optional<Result<PipelineResult>> best, fallback;
+  double best_n = -1;
+  std::map<double, bool> seen;
+  auto evaluate = [&](double n) -> Result<bool> {
+    if (auto it = seen.find(n); it != seen.end()) return it->second;
+    PipelineOptions e = po;
+    e.target_hexes = n;
+    e.scale = 0;
+    auto r = run_pipeline(pm, e);
+    const bool ok = r && r->ok();
+    Json ev = {{"target_hexes", n}, {"ok", ok}};
+    if (r) {
+      ev["scale"] = r->scale;
+      ev["quantized_hexes"] = r->quantized_hexes();
+      ev["hexes"] = r->mesh ? r->mesh->n_hexes() : 0;
+      ev["failed_stage"] = r->failed_stage;
+      ev["verdict"] = r->ok() ? "every check passed" : r->verdict;
+    } else {
+      ev["failed_stage"] = "error";
+      ev["verdict"] = r.error().message;
+    }
+    log.info("coarsest: " + (n > 0 ? "N = " + std::to_string(n) : std::string("s = 0")) + ": " +
+             (ok ? "every check passed" : ev["verdict"].get<std::string>()));
+    evals.push_back(ev);
+    seen[n] = ok;
+    if (ok && (best_n < 0 || n < best_n)) {
+      best = std::move(r);
+      best_n = n;
+    } else if (!ok && (!fallback || n == 0)) {
+      fallback = std::move(r);
+    }
+    return ok;
+  };
+  bool done = po.quantizer == Quantizer::Qgp && evaluate(0).value();
+  if (!done) {
+    double lo = 0, hi = 1;
+    while (hi <= max_n && !evaluate(hi).value()) {
+      lo = hi;
+      hi *= 2;
+    }
+    if (hi <= max_n && lo > 0) find_coarsest_valid(evaluate, lo, hi);
+  }
+  report = {{"coarsest_target_hexes", best ? Json(best_n) : Json(nullptr)},
+            {"hexes", best ? Json((*best)->mesh ? (*best)->mesh->n_hexes() : 0) : Json(nullptr)},
+            {"quantized_hexes", best ? Json((*best)->quantized_hexes()) : Json(nullptr)},
+            {"evaluations", evals}};
+  if (best) return std::move(*best);
+  return std::move(*fallback);
 }
 
 int run_mesh(const MeshCliOptions& o) {
@@ -38,14 +101,16 @@ int run_mesh(const MeshCliOptions& o) {
   PipelineOptions po;
   po.quantizer = o.quantizer == "rounding" ? Quantizer::Rounding : Quantizer::Qgp;
   po.target_hexes = o.hexes;
-  po.scale = o.scale > 0 ? o.scale : 1.0;
+  po.scale = o.scale >= 0 ? o.scale : 1.0;
   po.range = parse_range(o.range);
   po.sanitize = !o.no_sanitize;
   po.walls_from_input = o.walls_from_input;
   po.quantize_time_limit = o.time_limit;
   po.require_positive_jacobian = o.require_positive;
   po.logger = log;
-  auto r = run_pipeline(std::move(*pm), po);
+  Json coarsest = nullptr;
+  auto r = o.coarsest ? run_coarsest(*pm, po, o.coarsest_max, log, coarsest)
+                      : run_pipeline(std::move(*pm), po);
   if (!r) return report_error(r.error(), o.common);
 
   bool written = false;
@@ -81,7 +146,10 @@ int run_mesh(const MeshCliOptions& o) {
   j["warnings"] = r->warnings;
   j["quantizer"] = to_string(r->quantizer);
   j["range"] = to_string(po.range);
-  j["target_hexes"] = o.hexes;
+  j["target_hexes"] = o.coarsest && coarsest["coarsest_target_hexes"].is_number()
+                          ? coarsest["coarsest_target_hexes"].get<double>()
+                          : o.hexes;
+  j["coarsest"] = coarsest;
   j["scale"] = r->scale;
   j["quantized_hexes"] = r->quantized_hexes();
   j["input_tets"] = r->input_tets;
@@ -170,9 +238,19 @@ void register_mesh(CLI::App& app, Commands& commands) {
   cmd->add_option("--hexes", o->hexes,
                   "Target number of hexes N (scale s = cbrt(N / parametric volume))")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--scale", o->scale, "Scale s of the parametrization (default 1)")
-      ->check(CLI::PositiveNumber)
+  auto* scale = cmd->add_option("--scale", o->scale,
+                                "Scale s of the parametrization (default 1; 0: the coarsest "
+                                "quantization, target lengths 0 in objective (9), qgp only)")
+                    ->check(CLI::NonNegativeNumber)
+                    ->excludes("--hexes");
+  cmd->add_flag("--coarsest", o->coarsest,
+                "The coarsest hex mesh passing every check: s = 0 first, then the smallest "
+                "target N (upward in log N from 1, then bisection); every evaluation is reported")
+      ->excludes(scale)
       ->excludes("--hexes");
+  cmd->add_option("--coarsest-max", o->coarsest_max,
+                  "Largest target N the --coarsest search tries (default 20000)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--range", o->range,
                   "Arc length range of the quantization: positive (Z>0), nonnegative (Z>=0) or "
                   "integer (Z, coarsest; default)")

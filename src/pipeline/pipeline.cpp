@@ -126,8 +126,14 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
   } else {
     r.scale = o.scale;
   }
-  if (!(r.scale > 0) || !std::isfinite(r.scale)) {
-    return make_error(ErrorCode::InvalidInput, input.source + ": the scale must be positive");
+  // s = 0 (all target lengths 0 in objective (9): the coarsest quantization) needs a quantizer
+  // that optimizes lengths; rounding a map scaled by 0 is meaningless.
+  const bool zero_ok = o.quantizer == Quantizer::Qgp && r.scale == 0;
+  if (!(r.scale > 0 || zero_ok) || !std::isfinite(r.scale)) {
+    return make_error(ErrorCode::InvalidInput,
+                      input.source + (o.quantizer == Quantizer::Qgp
+                                          ? ": the scale must not be negative"
+                                          : ": the scale must be positive for rounding"));
   }
 
   if (o.quantizer == Quantizer::Rounding) {

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+// `hexquant mesh --scale 0` and `mesh --coarsest` (issue 15): the coarsest hex mesh, found by the
+// tool itself, on a generated L-shaped polycube whose coarsest hex mesh is known by construction.
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+
+namespace hexquant {
+namespace {
+
+// An L of a 4 x 1 x 1 and a 1 x 2 x 1 arm (parametric volume 6), 2 cells per unit. Any hex mesh
+// of an L needs at least 3 hexes (each arm and the corner one; 2 hexes only make a box), and 3
+// are reached by the three boxes of the motorcycle complex collapsed to unit lengths.
+std::string l_shape() {
+  const std::string in = test::temp_dir() + "/l.hexex";
+  const auto g = test::run_cli({"generate", "polycube", "--boxes", "0,0,0,4,1,1;0,1,0,1,3,1",
+                                "--resolution", "2", "-o", in, "-q"});
+  EXPECT_EQ(g.exit_code, 0) << g.err;
+  return in;
+}
+
+TEST(MeshCoarsest, ScaleZeroGivesTheThreeHexL) {
+  const std::string in = l_shape();
+  const auto r = test::run_cli(
+      {"mesh", in, "-o", test::temp_dir() + "/l0.mesh", "--scale", "0", "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_TRUE(j["ok"].get<bool>());
+  EXPECT_EQ(j["scale"].get<double>(), 0.0);
+  EXPECT_EQ(j["hexes"].get<int>(), 3);
+  EXPECT_EQ(j["quantized_hexes"].get<int>(), 3);
+  // At s = 1 the map is the identity on the unit grid: one hex per unit cube.
+  const auto one = test::run_cli(
+      {"mesh", in, "-o", test::temp_dir() + "/l1.mesh", "--scale", "1", "--json", "-q"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(one.json()["hexes"].get<int>(), 6);
+}
+
+TEST(MeshCoarsest, CoarsestTriesScaleZeroFirstAndReportsEveryEvaluation) {
+  const std::string in = l_shape();
+  const std::string out = test::temp_dir() + "/lc.mesh";
+  const auto r = test::run_cli({"mesh", in, "-o", out, "--coarsest", "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_TRUE(j["ok"].get<bool>());
+  EXPECT_EQ(j["hexes"].get<int>(), 3);
+  const auto& c = j["coarsest"];
+  ASSERT_TRUE(c.is_object());
+  EXPECT_EQ(c["coarsest_target_hexes"].get<double>(), 0.0);
+  EXPECT_EQ(c["hexes"].get<int>(), 3);
+  ASSERT_EQ(c["evaluations"].size(), 1u);  // s = 0 passed: no search
+  EXPECT_EQ(c["evaluations"][0]["target_hexes"].get<double>(), 0.0);
+  EXPECT_TRUE(c["evaluations"][0]["ok"].get<bool>());
+}
+
+TEST(MeshCoarsest, ScaleZeroIsRefusedForRoundingAndCoarsestExcludesAScale) {
+  const std::string in = l_shape();
+  const auto r = test::run_cli({"mesh", in, "-o", test::temp_dir() + "/lr.mesh", "--scale", "0",
+                                "--quantizer", "rounding", "--json", "-q"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_FALSE(r.json()["ok"].get<bool>());
+  const auto u = test::run_cli({"mesh", in, "-o", test::temp_dir() + "/lu.mesh", "--coarsest",
+                                "--scale", "1", "--json", "-q"});
+  EXPECT_EQ(u.exit_code, 64);
+}
+
+}  // namespace
+}  // namespace hexquant
