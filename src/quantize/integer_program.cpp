@@ -434,6 +434,7 @@ IqpResult solve_milp(const IntegerProgram& p, const IqpOptions& options) {
     for (int a = 0; a < n; ++a) solver.setInteger(a);
     for (int c = 2 * n; c < n_cols; ++c) solver.setInteger(c);
     solver.messageHandler()->setLogLevel(0);
+    solver.getModelPtr()->setLogLevel(0);
 
     CbcModel model(solver);
     CbcSolverUsefulData data;
@@ -473,8 +474,11 @@ IqpResult solve_milp(const IntegerProgram& p, const IqpOptions& options) {
     // Cuts and primal heuristics off: with the secant epigraph the root cuts cost more than they
     // gain, and strong branching finds the incumbents (bench_quantize: femur shell1 at s = 0,
     // 4x less CPU).
-    std::vector<std::string> args = {"hexquant", "-log",  "0",   "-sec",        sec,  "-ratio",
-                                     ratio,      "-cuts", "off", "-heuristics", "off"};
+    // -slog 0: also silence Clp inside CbcMain1 (its presolve notes, e.g. Coin0505I, went to
+    // stdout and broke the single JSON object the CLI prints there).
+    std::vector<std::string> args = {"hexquant", "-log",        "0",      "-slog", "0",
+                                     "-sec",     sec,           "-ratio", ratio,   "-cuts",
+                                     "off",      "-heuristics", "off"};
     args.push_back("-solve");
     args.push_back("-quit");
     std::vector<const char*> argv;

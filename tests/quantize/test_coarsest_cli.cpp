@@ -66,3 +66,23 @@ TEST(MeshCoarsest, ScaleZeroIsRefusedForRoundingAndCoarsestExcludesAScale) {
 
 }  // namespace
 }  // namespace hexquant
+
+namespace hexquant {
+namespace {
+
+// The solver's own notes (Clp presolve, e.g. "Coin0505I") must not reach stdout: with --json the
+// output is exactly one JSON object. s09c at s = 0 is a file where Clp printed them.
+TEST(QuantizeCli, JsonStdoutIsOneObjectAtScaleZero) {
+  HEXQUANT_REQUIRE_DATA();
+  const auto r =
+      test::run_cli({"quantize", test::data_path("mc3d-samples/hex-me/s09c_bridge_MC.hexex"),
+                     "--walls-from-input", "--scale", "0", "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_FALSE(r.out.empty());
+  EXPECT_EQ(r.out.front(), '{') << r.out.substr(0, 200);
+  const auto j = r.json();
+  EXPECT_TRUE(j["valid"].get<bool>());
+}
+
+}  // namespace
+}  // namespace hexquant
