@@ -10,10 +10,11 @@
 //   bench_quantize --certify [--files ...]
 //     Every file x 3 ranges x {stored walls, traced} x {s = 0, N = 1000}: certified count,
 //     checker rounds, failures named.
-//   bench_quantize --stress [--count K] [--seed S]
+//   bench_quantize --stress [--count K] [--seed S] [--n1000] [--no-dev]
 //     The stress corpus (random polycubes with many boxes, thin slabs, notches, tunnels; refined
 //     and scrambled variants; stored and traced walls; every dev file traced with --no-reduce and
-//     with the full reduction), all at s = 0 in the three ranges: certified rate, checker rounds.
+//     with the full reduction), all at s = 0 in the three ranges (--n1000: also at N = 1000;
+//     --no-dev: generated shapes only): certified rate, checker rounds.
 //   bench_quantize --reduction [--files ...]
 //     Traced complexes at s = 0: the default reduction (walls at singularities kept) vs the full
 //     reduction: blocks and hexes per range.
@@ -83,6 +84,7 @@ struct Config {
   std::string dir = HEXQUANT_DATA_DIR;
   std::string mode = "table1";
   int runs = 3, count = 120;
+  bool n1000 = false, dev = true;
   std::uint64_t seed = 1;
   std::vector<std::string> filters;
 };
@@ -353,7 +355,7 @@ std::vector<IntBox> slab_notch_boxes(Rng& rng) {
   return b;
 }
 
-void stress_case(const std::string& what, const ParamMesh& pm, Tally& t) {
+void stress_case(const std::string& what, const ParamMesh& pm, bool n1000, Tally& t) {
   for (int traced = 0; traced < 2; ++traced) {
     const Complex cx = complex_of(pm, traced ? ComplexSource{} : stored());
     const std::string w = what + (traced ? " traced" : " stored");
@@ -361,7 +363,7 @@ void stress_case(const std::string& what, const ParamMesh& pm, Tally& t) {
       std::fprintf(stderr, "  skipped %s: %s\n", w.c_str(), cx.error.c_str());
       continue;
     }
-    quantize_all(w, cx.tc.mc, false, t);
+    quantize_all(w, cx.tc.mc, n1000, t);
   }
 }
 
@@ -376,7 +378,7 @@ int run_stress(const Config& c) {
       std::fprintf(stderr, "  generate %s: %s\n", what.c_str(), g.error().message.c_str());
       return;
     }
-    stress_case(what, g->mesh, t);
+    stress_case(what, g->mesh, c.n1000, t);
   };
   // Random polycubes (many boxes), tunnels (genus 1 and 2), thin slabs with notches.
   for (int i = 0; i < c.count; ++i) {
@@ -407,7 +409,7 @@ int run_stress(const Config& c) {
       auto g = generate(o);
       if (g) {
         auto r = refine(g->mesh, 1);
-        if (r) stress_case(what + " refined", *r, variants);
+        if (r) stress_case(what + " refined", *r, c.n1000, variants);
       }
     }
   }
@@ -423,7 +425,7 @@ int run_stress(const Config& c) {
     generated(o, "prism-" + std::to_string(k) + " scrambled", variants);
   }
   // Every dev file traced without reduction and with the full reduction.
-  for (const auto& rel : dataset_files(c)) {
+  for (const auto& rel : c.dev ? dataset_files(c) : std::vector<std::string>{}) {
     auto pm = load(c, rel);
     if (!pm) continue;
     for (int full = 0; full < 2; ++full) {
@@ -436,12 +438,12 @@ int run_stress(const Config& c) {
         std::fprintf(stderr, "  skipped %s: %s\n", what.c_str(), cx.error.c_str());
         continue;
       }
-      quantize_all(what, cx.tc.mc, false, dev);
+      quantize_all(what, cx.tc.mc, c.n1000, dev);
     }
     std::fprintf(stderr, "  %s done (%.0f s)\n", short_name(rel).c_str(), sw.seconds());
   }
-  std::printf("stress corpus at s = 0, ranges Z>0, Z>=0, Z (seed %llu, %d shapes)\n\n",
-              static_cast<unsigned long long>(c.seed), c.count);
+  std::printf("stress corpus at s = 0%s, ranges Z>0, Z>=0, Z (seed %llu, %d shapes)\n\n",
+              c.n1000 ? " and N = 1000" : "", static_cast<unsigned long long>(c.seed), c.count);
   shapes.print("random polycubes / tunnels / slabs (stored and traced walls)");
   variants.print("scrambled / refined variants and prisms");
   dev.print("dev files, traced --no-reduce and full reduction");
@@ -508,6 +510,10 @@ int main(int argc, char** argv) {
       c.runs = std::max(1, std::atoi(value().c_str()));
     } else if (a == "--certify" || a == "--stress" || a == "--reduction") {
       c.mode = a.substr(2);
+    } else if (a == "--n1000") {
+      c.n1000 = true;
+    } else if (a == "--no-dev") {
+      c.dev = false;
     } else if (a == "--count") {
       c.count = std::max(1, std::atoi(value().c_str()));
     } else if (a == "--seed") {
