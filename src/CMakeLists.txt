@@ -29,6 +29,9 @@ hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
+hexquant_add_stage(render SOURCES render/render.cpp render/canvas.cpp render/camera.cpp
+  render/font.cpp render/overlay.cpp render/png.cpp render/hex_scene.cpp render/complex_scene.cpp
+  render/tet_scene.cpp DEPS hexquant::mc hexquant::extract PkgConfig::PNG)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
   hexquant::extract)
@@ -44,7 +47,8 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_quantize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_igm.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_render.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
-  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline
+  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::render
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 
 #include "cli/common.h"
 #include "cli/extract_report.h"
+#include "cli/render_png.h"
 #include "pipeline/pipeline.h"
 
 namespace hexquant::cli {
@@ -17,6 +18,7 @@ struct MeshCliOptions {
   bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
   bool require_positive = false;
   double time_limit = 300;
+  PngCliOptions png;
 };
 
 ArcRange parse_range(const std::string& r) {
@@ -30,6 +32,7 @@ int run_mesh(const MeshCliOptions& o) {
   const Logger log = o.common.logger();
   auto format = hex_format_for(o.output);
   if (!format) return report_error(format.error(), o.common);
+  if (auto p = check_png_options(o.png); !p) return report_error(p.error(), o.common);
   auto pm = load_param_mesh(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   const double read_s = sw.seconds();
@@ -52,7 +55,17 @@ int run_mesh(const MeshCliOptions& o) {
   double write_s = 0;
   sw.reset();
   if (r->mesh && (r->ok() || o.keep_invalid)) {
+    std::string png;  // rendered before anything is written
+    if (!o.png.path.empty()) {
+      auto p = hex_mesh_png(*r->mesh, o.png, o.input + " (" + to_string(r->quantizer) + ")");
+      if (!p) return report_error(p.error(), o.common);
+      png = std::move(*p);
+    }
     if (auto w = write_hex_mesh(o.output, *r->mesh); !w) return report_error(w.error(), o.common);
+    if (!o.png.path.empty()) {
+      if (auto w = write_file_atomic(o.png.path, png); !w) return report_error(w.error(), o.common);
+      log.info("write: " + o.png.path);
+    }
     written = true;
     write_s = sw.seconds();
     log.info("write: " + o.output);
@@ -131,6 +144,7 @@ int run_mesh(const MeshCliOptions& o) {
     j["igm"] = g;
   }
   j["written"] = written;
+  if (!o.png.path.empty()) j["png"] = written ? Json(o.png.path) : Json(nullptr);
   Json stages = Json::object();
   stages["read"] = read_s;
   for (const auto& s : r->stages) stages[s.name] = s.seconds;
@@ -191,6 +205,7 @@ void register_mesh(CLI::App& app, Commands& commands) {
   cmd->add_option("--igm", o->igm_output, "Also write the integer-grid map (.hexex)");
   cmd->add_flag("--keep-invalid", o->keep_invalid,
                 "Write the hex mesh even if a check failed (exit code stays 1)");
+  add_png_options(cmd, o->png);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_mesh(*o); }});
 }
