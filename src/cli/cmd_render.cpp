@@ -26,7 +26,7 @@ struct RenderCliOptions {
   std::string labels = "auto", patches = "translucent", title;
   std::vector<int> size{1600, 1200};
   int supersample = 2;
-  bool no_legend = false, force = false, no_sanitize = false;
+  bool no_legend = false, no_caption = false, force = false, no_sanitize = false;
   double hexes = 0, scale = 0;
   std::string range = "integer";
   ComplexCliOptions source;
@@ -49,9 +49,12 @@ std::string base_name(const std::string& path) {
 }
 
 Json hex_stats_json(const HexSceneStats& st) {
-  return {{"hexes", st.hexes},           {"kept_hexes", st.kept_hexes},
-          {"faces", st.faces},           {"cut_faces", st.cut_faces},
-          {"min_scaled_jacobian", st.min_sj}, {"mean_scaled_jacobian", st.mean_sj},
+  return {{"hexes", st.hexes},
+          {"kept_hexes", st.kept_hexes},
+          {"faces", st.faces},
+          {"cut_faces", st.cut_faces},
+          {"min_scaled_jacobian", st.min_sj},
+          {"mean_scaled_jacobian", st.mean_sj},
           {"negative_jacobian_hexes", st.negative_hexes}};
 }
 
@@ -59,7 +62,7 @@ Result<Built> hex_file_scene(const RenderCliOptions& o, const CutPlane& cut) {
   auto file = read_hex_mesh(o.input);
   if (!file) return file.error();
   HexSceneOptions ho;
-  ho.colouring = o.colour == "block" ? HexColouring::Block
+  ho.colouring = o.colour == "block"  ? HexColouring::Block
                  : o.colour == "none" ? HexColouring::None
                                       : HexColouring::ScaledJacobian;
   ho.block = file->hex_refs;
@@ -71,8 +74,8 @@ Result<Built> hex_file_scene(const RenderCliOptions& o, const CutPlane& cut) {
 }
 
 /// --what mesh on a .hexex: the hex mesh of the integer-grid map (extract_hex_mesh, checked).
-Result<Built> igm_mesh_scene(const RenderCliOptions& o, const ParamMesh& pm, const ParamAnalysis& pa,
-                             const CutPlane& cut) {
+Result<Built> igm_mesh_scene(const RenderCliOptions& o, const ParamMesh& pm,
+                             const ParamAnalysis& pa, const CutPlane& cut) {
   auto ex = extract_hex_mesh(pm, pa);
   if (!ex) return ex.error();
   HexSceneOptions ho;
@@ -86,7 +89,8 @@ Result<Built> igm_mesh_scene(const RenderCliOptions& o, const ParamMesh& pm, con
   return b;
 }
 
-Result<Built> complex_or_quantization_scene(const RenderCliOptions& o, ParamMesh& pm, Json& stages) {
+Result<Built> complex_or_quantization_scene(const RenderCliOptions& o, ParamMesh& pm,
+                                            Json& stages) {
   const Logger log = o.common.logger();
   if (o.source.walls_from_input && !pm.has_walls) return no_walls_error(o.input);
   Stopwatch sw;
@@ -101,7 +105,8 @@ Result<Built> complex_or_quantization_scene(const RenderCliOptions& o, ParamMesh
     if (tc->traced || o.what == "quantization")
       return make_error(tc->traced ? ErrorCode::StageFailed : ErrorCode::InvalidInput,
                         o.input + ": the motorcycle complex is not valid (" +
-                            std::to_string(v.n_failures) + " failures, first: " + v.failures.front() + ")");
+                            std::to_string(v.n_failures) +
+                            " failures, first: " + v.failures.front() + ")");
     b.failed = "the motorcycle complex is not valid: " + v.failures.front();
   }
   ComplexSceneOptions co;
@@ -122,18 +127,24 @@ Result<Built> complex_or_quantization_scene(const RenderCliOptions& o, ParamMesh
     q = std::move(*qr);
     const QuantizationCheck check = check_quantization(tc->mc, q->length);
     if (!check.valid)
-      b.failed = "the quantization is not valid: " +
-                 (check.violations.empty() ? std::string("inconsistent") : check.violations.front());
+      b.failed =
+          "the quantization is not valid: " +
+          (check.violations.empty() ? std::string("inconsistent") : check.violations.front());
     stages["quantize"] = sw.seconds();
     co.lengths = &q->length;
-    co.title += ": quantization, " + std::to_string(q->hexes) + " hexes (" + to_string(q->range) + ")";
+    co.title +=
+        ": quantization, " + std::to_string(q->hexes) + " hexes (" + to_string(q->range) + ")";
   }
   ComplexSceneStats st;
   b.scene = complex_scene(tc->mc, tc->mesh, co, &st);
-  b.stats = {{"traced", tc->traced},          {"valid_complex", v.ok()},
-             {"blocks", tc->mc.n_blocks()},   {"patches", st.patches},
-             {"arcs", st.arcs},               {"singular_arcs", st.singular_arcs},
-             {"boundary_arcs", st.boundary_arcs}, {"regular_arcs", st.regular_arcs},
+  b.stats = {{"traced", tc->traced},
+             {"valid_complex", v.ok()},
+             {"blocks", tc->mc.n_blocks()},
+             {"patches", st.patches},
+             {"arcs", st.arcs},
+             {"singular_arcs", st.singular_arcs},
+             {"boundary_arcs", st.boundary_arcs},
+             {"regular_arcs", st.regular_arcs},
              {"singular_nodes", st.singular_nodes}};
   if (q) {
     b.stats["hexes"] = q->hexes;
@@ -157,9 +168,12 @@ Result<Built> tets_scene(const RenderCliOptions& o, const ParamMesh& pm, const P
   Json kinds = Json::array();
   for (const auto& k : st.singular_by_kind)
     kinds.push_back({{"boundary", k[0] != 0}, {"quarter_turns", k[1]}, {"edges", k[2]}});
-  b.stats = {{"tets", st.tets},           {"kept_tets", st.kept_tets},
-             {"faces", st.faces},         {"singular_edges", st.singular_edges},
-             {"singular_by_kind", kinds}, {"inverted_tets", st.inverted_tets},
+  b.stats = {{"tets", st.tets},
+             {"kept_tets", st.kept_tets},
+             {"faces", st.faces},
+             {"singular_edges", st.singular_edges},
+             {"singular_by_kind", kinds},
+             {"inverted_tets", st.inverted_tets},
              {"grid_scale", to.grid_scale}};
   return b;
 }
@@ -201,7 +215,10 @@ int run_render(const RenderCliOptions& o0) {
   if (!cut) return report_error(cut.error(), o.common);
   ro->supersample = o.supersample;
   ro->legend = !o.no_legend;
-  ro->labels = o.labels == "on" ? LabelPolicy::On : o.labels == "off" ? LabelPolicy::Off : LabelPolicy::Auto;
+  ro->caption = !o.no_caption;
+  ro->labels = o.labels == "on"    ? LabelPolicy::On
+               : o.labels == "off" ? LabelPolicy::Off
+                                   : LabelPolicy::Auto;
   Json stages = Json::object(), sanitized = nullptr;
   Stopwatch sw;
   std::optional<ParamMesh> pm;
@@ -244,19 +261,23 @@ int run_render(const RenderCliOptions& o0) {
   j["height"] = r.image.height;
   j["png_bytes"] = png.size();
   j["verdict"] = built->failed.empty() ? "every check passed" : built->failed;
-  j["scene"] = {{"faces", built->scene.faces.size()}, {"lines", built->scene.lines.size()},
-                {"dots", built->scene.dots.size()},   {"labels", built->scene.labels.size()},
+  j["scene"] = {{"faces", built->scene.faces.size()},
+                {"lines", built->scene.lines.size()},
+                {"dots", built->scene.dots.size()},
+                {"labels", built->scene.labels.size()},
                 {"labels_drawn", r.labels_drawn}};
   for (auto& [k, v] : built->stats.items()) j[k] = v;
   if (!sanitized.is_null()) j["sanitize"] = sanitized;
   j["stage_seconds"] = stages;
   j["seconds"] = total.seconds();
-  if (o.common.json) print_json(j);
+  if (o.common.json)
+    print_json(j);
   else
     std::printf("render: %s %s -> %s (%dx%d, %zu faces, %zu lines, %d labels, %zu bytes)%s\n",
                 o.what.c_str(), o.input.c_str(), write ? o.output.c_str() : "(not written)",
                 r.image.width, r.image.height, built->scene.faces.size(), built->scene.lines.size(),
-                r.labels_drawn, png.size(), built->failed.empty() ? "" : (": " + built->failed).c_str());
+                r.labels_drawn, png.size(),
+                built->failed.empty() ? "" : (": " + built->failed).c_str());
   if (!built->failed.empty()) o.common.logger().info("check failed: " + built->failed);
   return built->failed.empty() ? kOk : kCheckFailed;
 }
@@ -264,7 +285,8 @@ int run_render(const RenderCliOptions& o0) {
 }  // namespace
 
 void add_png_options(CLI::App* cmd, PngCliOptions& o) {
-  cmd->add_option("--png", o.path, "Also write a picture of the hex mesh (PNG; see `hexquant render`)");
+  cmd->add_option("--png", o.path,
+                  "Also write a picture of the hex mesh (PNG; see `hexquant render`)");
   cmd->add_option("--png-view", o.view, "View of the picture (iso, x, -x, y, -y, z, -z, AZ,EL)");
   cmd->add_option("--png-cut", o.cut, "Cut-away of the picture (AXIS:FRACTION, -AXIS:FRACTION)");
   cmd->add_option("--png-size", o.size, "Picture size in pixels (W H)")->expected(2);
@@ -279,7 +301,8 @@ Result<bool> check_png_options(const PngCliOptions& o) {
   return true;
 }
 
-Result<std::string> hex_mesh_png(const HexMesh& mesh, const PngCliOptions& o, const std::string& title) {
+Result<std::string> hex_mesh_png(const HexMesh& mesh, const PngCliOptions& o,
+                                 const std::string& title) {
   auto ro = render_options(o.view, o.size);
   if (!ro) return ro.error();
   auto cut = parse_cut(o.cut);
@@ -297,21 +320,28 @@ void register_render(CLI::App& app, Commands& commands) {
       "Draw a picture (PNG) without a display: a hex mesh coloured by scaled Jacobian, the "
       "motorcycle complex, a quantization (zero arcs, arc lengths), an integer-grid map's grid "
       "on the boundary, or the singular graph of a tet mesh");
-  cmd->add_option("IN", o->input, "Hex mesh (.mesh, .vtk, .ovm) or .hexex")->required()->check(CLI::ExistingFile);
+  cmd->add_option("IN", o->input, "Hex mesh (.mesh, .vtk, .ovm) or .hexex")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", o->output, "Output picture (.png)")->required();
   cmd->add_option("--what", o->what,
                   "mesh (hex mesh; of a .hexex: the extracted integer-grid map), complex (default "
                   "for .hexex), quantization, igm (the integer grid on the boundary), tets (the "
                   "singular graph)")
       ->check(CLI::IsMember({"mesh", "complex", "quantization", "igm", "tets"}));
-  cmd->add_option("--view", o->view, "iso (default), -iso, x, -x, y, -y, z, -z, or AZ,EL in degrees");
-  cmd->add_option("--cut", o->cut,
-                  "AXIS:FRACTION removes the cells beyond the plane at FRACTION of the bounding box "
-                  "along AXIS (x, y, z); -AXIS:FRACTION removes those below it (mesh, igm, tets)");
-  cmd->add_option("--colour,--color", o->colour, "Hex colours: sj (scaled Jacobian), block (MEDIT reference), none")
+  cmd->add_option("--view", o->view,
+                  "iso (default), -iso, x, -x, y, -y, z, -z, or AZ,EL in degrees");
+  cmd->add_option(
+      "--cut", o->cut,
+      "AXIS:FRACTION removes the cells beyond the plane at FRACTION of the bounding box "
+      "along AXIS (x, y, z); -AXIS:FRACTION removes those below it (mesh, igm, tets)");
+  cmd->add_option("--colour,--color", o->colour,
+                  "Hex colours: sj (scaled Jacobian), block (MEDIT reference), none")
       ->check(CLI::IsMember({"sj", "block", "none"}));
-  cmd->add_option("--size", o->size, "Picture size in pixels (W H, default 1600 1200)")->expected(2);
-  cmd->add_option("--supersample", o->supersample, "Samples per pixel along each axis (1-4, default 2)")
+  cmd->add_option("--size", o->size, "Picture size in pixels (W H, default 1600 1200)")
+      ->expected(2);
+  cmd->add_option("--supersample", o->supersample,
+                  "Samples per pixel along each axis (1-4, default 2)")
       ->check(CLI::Range(1, 4));
   cmd->add_option("--labels", o->labels, "Arc length labels: auto (up to 400 arcs), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}));
@@ -319,7 +349,9 @@ void register_render(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"translucent", "none"}));
   cmd->add_option("--title", o->title, "First caption line (default: the file name)");
   cmd->add_flag("--no-legend", o->no_legend, "No legend column");
-  cmd->add_option("--hexes", o->hexes, "quantization: target hexes N; igm: grid of cbrt(N / volume) * map")
+  cmd->add_flag("--no-caption", o->no_caption, "No caption lines at the top left");
+  cmd->add_option("--hexes", o->hexes,
+                  "quantization: target hexes N; igm: grid of cbrt(N / volume) * map")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--scale", o->scale, "quantization: scale s of (9); igm: grid of s * map")
       ->check(CLI::PositiveNumber)
@@ -328,7 +360,8 @@ void register_render(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"positive", "nonnegative", "integer"}));
   add_complex_options(cmd, o->source, /*walls_from_input=*/true, /*write_walls=*/false);
   add_no_sanitize(cmd, o->no_sanitize);
-  cmd->add_flag("--force", o->force, "Write the picture even if what it shows failed its check (exit code stays 1)");
+  cmd->add_flag("--force", o->force,
+                "Write the picture even if what it shows failed its check (exit code stays 1)");
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_render(*o); }});
 }

@@ -21,6 +21,7 @@ void add_png_options(CLI::App* cmd, PngCliOptions& o);
 /// Usage error for a bad view, cut or size (checked before any work is done).
 Result<bool> check_png_options(const PngCliOptions& o);
 /// The picture `hexquant render MESH --what mesh` draws (scaled-Jacobian colours), as PNG bytes.
-Result<std::string> hex_mesh_png(const HexMesh& mesh, const PngCliOptions& o, const std::string& title);
+Result<std::string> hex_mesh_png(const HexMesh& mesh, const PngCliOptions& o,
+                                 const std::string& title);
 
 }  // namespace hexquant::cli

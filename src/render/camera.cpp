@@ -35,9 +35,9 @@ Result<View> parse_view(std::string_view text) {
     const char* name;
     Vec3d d;
   };
-  static const Named kNamed[] = {{"iso", {1, 1, 1}},  {"-iso", {-1, -1, -1}}, {"x", {1, 0, 0}},
-                                 {"-x", {-1, 0, 0}},  {"y", {0, 1, 0}},       {"-y", {0, -1, 0}},
-                                 {"z", {0, 0, 1}},    {"-z", {0, 0, -1}}};
+  static const Named kNamed[] = {{"iso", {1, 1, 1}}, {"-iso", {-1, -1, -1}}, {"x", {1, 0, 0}},
+                                 {"-x", {-1, 0, 0}}, {"y", {0, 1, 0}},       {"-y", {0, -1, 0}},
+                                 {"z", {0, 0, 1}},   {"-z", {0, 0, -1}}};
   for (const Named& n : kNamed)
     if (text == n.name) return make_view(n.name, n.d);
   const auto comma = text.find(',');

@@ -127,7 +127,8 @@ void Canvas::fill_triangle(const ScreenPoint& a, const ScreenPoint& b, const Scr
       }
       if (style.n_sides > 0 && style.outline_strength > 0) {
         double d = std::numeric_limits<double>::infinity();
-        for (int k = 0; k < style.n_sides; ++k) d = std::min(d, segment_distance(px, py, style.sides[k]));
+        for (int k = 0; k < style.n_sides; ++k)
+          d = std::min(d, segment_distance(px, py, style.sides[k]));
         const float cov = coverage(style.outline_half_width, d) * style.outline_strength;
         for (int k = 0; k < 3 && cov > 0; ++k) col[k] += cov * (style.outline_colour[k] - col[k]);
       }
@@ -167,8 +168,8 @@ void Canvas::draw_segment(const ScreenPoint& a, const ScreenPoint& b, double hw,
   }
 }
 
-void Canvas::draw_dot(const ScreenPoint& p, double r, double rim, const std::array<float, 3>& colour,
-                      const std::array<float, 3>& rim_colour) {
+void Canvas::draw_dot(const ScreenPoint& p, double r, double rim,
+                      const std::array<float, 3>& colour, const std::array<float, 3>& rim_colour) {
   const int x0 = std::max(0, static_cast<int>(std::floor(p.x - r - 1)));
   const int x1 = std::min(w_ - 1, static_cast<int>(std::ceil(p.x + r + 1)));
   const int y0 = std::max(y_off_, static_cast<int>(std::floor(p.y - r - 1)));

@@ -37,7 +37,8 @@ std::vector<char> kept_hexes(const HexMesh& m, const CutPlane& cut) {
   if (cut.axis < 0 || m.n_hexes() == 0) return keep;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& h : m.hexes)
-    for (int v : h) lo = std::min(lo, m.vertices[v][cut.axis]), hi = std::max(hi, m.vertices[v][cut.axis]);
+    for (int v : h)
+      lo = std::min(lo, m.vertices[v][cut.axis]), hi = std::max(hi, m.vertices[v][cut.axis]);
   const double plane = lo + cut.fraction * (hi - lo);
   for (int h = 0; h < m.n_hexes(); ++h) {
     double c = 0;
@@ -70,7 +71,8 @@ void add_legend(Scene& s, const HexSceneOptions& o, const HexSceneStats& st) {
       marks.push_back({st.mean_sj, "mean " + fixed(st.mean_sj, 3)});
       marks.push_back({std::max(0.0, st.min_sj), "min " + fixed(st.min_sj, 3)});
     }
-    std::stable_sort(marks.begin(), marks.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::stable_sort(marks.begin(), marks.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
     bar.marks = std::move(marks);
     s.colour_bar = std::move(bar);
     s.legend.push_back({Palette::kNegative, "SJ < 0: " + std::to_string(st.negative_hexes) +
@@ -84,8 +86,9 @@ void add_legend(Scene& s, const HexSceneOptions& o, const HexSceneStats& st) {
 }  // namespace
 
 Rgb sj_colour(double sj) {
-  static constexpr std::array<Rgb, 5> kStops = {
-      Rgb{200, 30, 30}, Rgb{240, 125, 40}, Rgb{245, 210, 70}, Rgb{130, 195, 100}, Rgb{150, 190, 235}};
+  static constexpr std::array<Rgb, 5> kStops = {Rgb{200, 30, 30}, Rgb{240, 125, 40},
+                                                Rgb{245, 210, 70}, Rgb{130, 195, 100},
+                                                Rgb{150, 190, 235}};
   const double t = std::clamp(sj, 0.0, 1.0) * 4;
   const int i = std::min(3, static_cast<int>(t));
   return mix(kStops[i], kStops[i + 1], t - i);

@@ -56,7 +56,8 @@ void draw_text(Image& img, int x, int y, std::string_view text, Rgb colour, int 
       for (int c = 0; c < kGlyphWidth; ++c)
         if (rows[r] & (1 << (4 - c)))
           for (int j = 0; j < scale; ++j)
-            for (int i = 0; i < scale; ++i) put(img, gx + c * scale + i, y + r * scale + j, colour, 1);
+            for (int i = 0; i < scale; ++i)
+              put(img, gx + c * scale + i, y + r * scale + j, colour, 1);
   }
 }
 
@@ -83,12 +84,14 @@ int legend_width(const Scene& s, int scale) {
 }
 
 int caption_height(const Scene& s, int scale) {
-  return static_cast<int>(s.caption.size()) * kLineHeight * scale + (s.caption.empty() ? 0 : 2 * scale);
+  return static_cast<int>(s.caption.size()) * kLineHeight * scale +
+         (s.caption.empty() ? 0 : 2 * scale);
 }
 
 void draw_caption(Image& img, const Scene& s, int margin, int scale) {
   for (std::size_t i = 0; i < s.caption.size(); ++i)
-    draw_text(img, margin, margin + static_cast<int>(i) * kLineHeight * scale, s.caption[i], kText, scale);
+    draw_text(img, margin, margin + static_cast<int>(i) * kLineHeight * scale, s.caption[i], kText,
+              scale);
 }
 
 void draw_legend(Image& img, const Scene& s, int margin, int scale) {
@@ -111,7 +114,8 @@ void draw_legend(Image& img, const Scene& s, int margin, int scale) {
     for (const auto& [v, t] : bar.marks) {
       const double f = std::clamp((hi - v) / (hi - lo), 0.0, 1.0);
       const int my = y + static_cast<int>(std::lround(f * (b.bar_h - 1)));
-      fill_rect(img, x0 - 2 * scale, my, x0 + b.bar_w + 2 * scale, my + std::max(1, scale / 2 + 1), kText);
+      fill_rect(img, x0 - 2 * scale, my, x0 + b.bar_w + 2 * scale, my + std::max(1, scale / 2 + 1),
+                kText);
       // Marks in the order given; a text that would overlap the previous one moves down.
       int ty = std::max(my - (kGlyphHeight - 2) * scale / 2, last_text + line);
       draw_text(img, x0 + b.bar_w + b.gap, ty, t, kText, scale);

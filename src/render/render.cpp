@@ -51,9 +51,12 @@ Camera fit_camera(const Scene& s, const View& view, int x0, int y0, int w, int h
   if (!(lo[0] <= hi[0])) lo[0] = hi[0] = lo[1] = hi[1] = 0;
   const double ex = hi[0] - lo[0], ey = hi[1] - lo[1];
   double scale = 1;
-  if (ex > 0 && ey > 0) scale = std::min(w / ex, h / ey);
-  else if (ex > 0) scale = w / ex;
-  else if (ey > 0) scale = h / ey;
+  if (ex > 0 && ey > 0)
+    scale = std::min(w / ex, h / ey);
+  else if (ex > 0)
+    scale = w / ex;
+  else if (ey > 0)
+    scale = h / ey;
   cam.scale = scale;
   cam.cx = x0 + 0.5 * w - scale * 0.5 * (lo[0] + hi[0]);
   cam.cy = y0 + 0.5 * h + scale * 0.5 * (lo[1] + hi[1]);
@@ -148,9 +151,8 @@ Prepared prepare(const Scene& s, const Camera& cam, const RenderOptions& o, int 
     (f.opacity < 1 ? pr.translucent : pr.opaque).push_back(static_cast<int>(i));
   }
   // Back to front by the farthest corner; ties by index (deterministic).
-  std::sort(pr.translucent.begin(), pr.translucent.end(), [&](int a, int b) {
-    return far[a] != far[b] ? far[a] > far[b] : a < b;
-  });
+  std::sort(pr.translucent.begin(), pr.translucent.end(),
+            [&](int a, int b) { return far[a] != far[b] ? far[a] > far[b] : a < b; });
   return pr;
 }
 
@@ -200,7 +202,8 @@ Rendering render(const Scene& scene, const RenderOptions& o) {
     img.rgb[i] = o.background.r, img.rgb[i + 1] = o.background.g, img.rgb[i + 2] = o.background.b;
 
   const int ts = text_scale(img);
-  const int margin = o.margin >= 0 ? o.margin : static_cast<int>(std::lround(0.04 * std::min(W, H)));
+  const int margin =
+      o.margin >= 0 ? o.margin : static_cast<int>(std::lround(0.04 * std::min(W, H)));
   const int legend_w = o.legend ? legend_width(scene, ts) : 0;
   const int caption_h = o.caption ? caption_height(scene, ts) : 0;
   const int free_w = std::max(1, W - 2 * margin - legend_w);
@@ -215,8 +218,8 @@ Rendering render(const Scene& scene, const RenderOptions& o) {
     band.downsample_into(img, factor);
   }
 
-  const bool labels = o.labels == LabelPolicy::On ||
-                      (o.labels == LabelPolicy::Auto && scene.labels.size() <= 400);
+  const bool labels =
+      o.labels == LabelPolicy::On || (o.labels == LabelPolicy::Auto && scene.labels.size() <= 400);
   if (labels) out.labels_drawn = draw_labels(img, scene, out.camera, ts);
   out.labels_skipped = static_cast<int>(scene.labels.size()) - out.labels_drawn;
   if (o.caption) draw_caption(img, scene, margin, ts);

@@ -110,7 +110,7 @@ struct Scene {
   std::vector<SceneDot> dots;
   std::vector<SceneLabel> labels;
   std::vector<std::array<Vec3d, 3>> grid;  // parameters at the corners of grid triangles
-  std::vector<std::string> caption;  // lines at the top left
+  std::vector<std::string> caption;        // lines at the top left
   std::optional<ColourBar> colour_bar;
   std::vector<LegendEntry> legend;  // swatches below the colour bar
 };
@@ -141,11 +141,11 @@ enum class LabelPolicy { Auto, On, Off };
 
 struct RenderOptions {
   int width = 1600, height = 1200;
-  View view;                      // default: parse_view("iso")
-  int supersample = 2;            // samples per pixel along each axis (1..4)
-  int margin = -1;                // pixels around the fitted scene; -1: 4% of the smaller side
-  bool legend = true;             // colour bar + entries in a column at the right
-  bool caption = true;            // caption lines at the top left
+  View view;            // default: parse_view("iso")
+  int supersample = 2;  // samples per pixel along each axis (1..4)
+  int margin = -1;      // pixels around the fitted scene; -1: 4% of the smaller side
+  bool legend = true;   // colour bar + entries in a column at the right
+  bool caption = true;  // caption lines at the top left
   LabelPolicy labels = LabelPolicy::Auto;  // Auto: draw labels if there are at most 400
   Rgb background{255, 255, 255};
   RenderOptions();
@@ -176,12 +176,12 @@ Result<CutPlane> parse_cut(std::string_view text);
 
 /// The colours every picture shares (legends name them).
 struct Palette {
-  static constexpr Rgb kNegative{230, 0, 230};   // hexes with SJ < 0, inverted tets
-  static constexpr Rgb kSingular{215, 35, 35};   // singular arcs
-  static constexpr Rgb kBoundary{35, 85, 200};   // non-singular boundary arcs
-  static constexpr Rgb kRegular{30, 160, 75};    // interior non-singular arcs
-  static constexpr Rgb kZero{255, 140, 0};       // zero arcs and patches of a quantization
-  static constexpr Rgb kNode{20, 20, 20};        // singular nodes
+  static constexpr Rgb kNegative{230, 0, 230};  // hexes with SJ < 0, inverted tets
+  static constexpr Rgb kSingular{215, 35, 35};  // singular arcs
+  static constexpr Rgb kBoundary{35, 85, 200};  // non-singular boundary arcs
+  static constexpr Rgb kRegular{30, 160, 75};   // interior non-singular arcs
+  static constexpr Rgb kZero{255, 140, 0};      // zero arcs and patches of a quantization
+  static constexpr Rgb kNode{20, 20, 20};       // singular nodes
 };
 /// The scaled-Jacobian ramp over [0, 1] (red - orange - yellow - green - light blue).
 Rgb sj_colour(double sj);

@@ -20,7 +20,8 @@ constexpr Rgb kShell{150, 150, 165};
 constexpr Rgb kOther{150, 50, 200};
 
 Rgb singular_colour(bool boundary, int quarter_turns) {
-  if (!boundary) return quarter_turns == 3 ? Rgb{40, 90, 230} : quarter_turns == 5 ? Rgb{220, 35, 35} : kOther;
+  if (!boundary)
+    return quarter_turns == 3 ? Rgb{40, 90, 230} : quarter_turns == 5 ? Rgb{220, 35, 35} : kOther;
   return quarter_turns == 1 ? Rgb{60, 60, 60} : quarter_turns == 3 ? Rgb{240, 150, 30} : kOther;
 }
 
@@ -37,7 +38,8 @@ std::vector<char> kept_tets(const TetMesh& m, const CutPlane& cut) {
   if (cut.axis < 0 || m.n_tets() == 0) return keep;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const Tet& t : m.tets())
-    for (int v : t) lo = std::min(lo, m.position(v)[cut.axis]), hi = std::max(hi, m.position(v)[cut.axis]);
+    for (int v : t)
+      lo = std::min(lo, m.position(v)[cut.axis]), hi = std::max(hi, m.position(v)[cut.axis]);
   const double plane = lo + cut.fraction * (hi - lo);
   for (int t = 0; t < m.n_tets(); ++t) {
     double c = 0;
@@ -80,7 +82,8 @@ void add_singular_graph(Scene& s, const ParamMesh& pm, const ParamAnalysis& pa,
       const auto tets = m.edge_tets(e);
       if (std::none_of(tets.begin(), tets.end(), [&](int t) { return keep[t] != 0; })) continue;
       const auto& ev = m.edge_vertices(e);
-      s.lines.push_back({{ev[0], ev[1]}, singular_colour(info.boundary, info.quarter_turns),
+      s.lines.push_back({{ev[0], ev[1]},
+                         singular_colour(info.boundary, info.quarter_turns),
                          info.boundary ? 2.0f : 3.5f});
       counts[{info.boundary, info.quarter_turns}]++;
       ++st.singular_edges;
@@ -136,8 +139,10 @@ Scene tet_scene(const ParamMesh& pm, const ParamAnalysis& pa, const TetSceneOpti
                       std::to_string(st.inverted_tets) + " inverted tets");
   if (o.grid) s.caption.push_back("integer grid of " + fixed(o.grid_scale, 4) + " * (u, v, w)");
   if (o.cut.axis >= 0)
-    s.caption.push_back("cut " + cut_name(o.cut) + ": " + std::to_string(st.kept_tets) + " tets kept");
-  s.legend.push_back({Palette::kNegative, "inverted tets (" + std::to_string(st.inverted_tets) + ")"});
+    s.caption.push_back("cut " + cut_name(o.cut) + ": " + std::to_string(st.kept_tets) +
+                        " tets kept");
+  s.legend.push_back(
+      {Palette::kNegative, "inverted tets (" + std::to_string(st.inverted_tets) + ")"});
   if (stats_out) *stats_out = st;
   return s;
 }
