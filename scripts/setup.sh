@@ -15,6 +15,7 @@ PACKAGES=(
   libtbb-dev                       # parallel loops
   libgtest-dev                     # tests
   libcli11-dev nlohmann-json3-dev  # command line, JSON reports
+  libpng-dev                       # PNG pictures (hexquant render)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

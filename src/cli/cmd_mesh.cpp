@@ -57,7 +57,8 @@ int run_mesh(const MeshCliOptions& o) {
   if (r->mesh && (r->ok() || o.keep_invalid)) {
     std::string png;  // rendered before anything is written
     if (!o.png.path.empty()) {
-      auto p = hex_mesh_png(*r->mesh, o.png, o.input + " (" + to_string(r->quantizer) + ")");
+      const std::string name = o.input.substr(o.input.find_last_of('/') + 1);
+      auto p = hex_mesh_png(*r->mesh, o.png, name + " (" + to_string(r->quantizer) + ")");
       if (!p) return report_error(p.error(), o.common);
       png = std::move(*p);
     }

@@ -11,7 +11,7 @@
 //   orthographic: the scene's projected extent is fitted into the image minus the margin, the
 //   legend column and the caption band (RenderOptions), so tests can predict pixel positions.
 //
-// Rasterization (raster.cpp): vertices are snapped to 1/256 of a sample, triangles are covered by
+// Rasterization (canvas.cpp): vertices are snapped to 1/256 of a sample, triangles are covered by
 // exact integer edge functions with the top-left rule (no sample is drawn twice by the two
 // triangles of a quad), z-buffer, flat two-sided Lambert shading, quad outlines drawn inside each
 // face from the sample's distance to the face boundary, polylines and dots with analytic coverage,
