@@ -87,7 +87,9 @@ int text_scale(const Image& image);
 int legend_width(const Scene& scene, int scale);
 int caption_height(const Scene& scene, int scale);
 void draw_caption(Image& image, const Scene& scene, int margin, int scale);
-void draw_legend(Image& image, const Scene& scene, int margin, int scale);
+/// The legend column at the right, from row `top` down (below the caption, which may be wider
+/// than the scene area).
+void draw_legend(Image& image, const Scene& scene, int margin, int top, int scale);
 /// Greedy placement at the projected anchors: a label is drawn unless its box overlaps one drawn
 /// before or leaves the image. Returns the number drawn.
 int draw_labels(Image& image, const Scene& scene, const Camera& camera, int scale);

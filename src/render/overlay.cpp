@@ -94,11 +94,11 @@ void draw_caption(Image& img, const Scene& s, int margin, int scale) {
               scale);
 }
 
-void draw_legend(Image& img, const Scene& s, int margin, int scale) {
+void draw_legend(Image& img, const Scene& s, int margin, int top, int scale) {
   const int w = legend_width(s, scale);
   if (w == 0) return;
   const int x0 = img.width - margin - w + 4 * scale;
-  int y = margin;
+  int y = top;
   const int line = kLineHeight * scale;
   if (s.colour_bar && s.colour_bar->stops.size() >= 2) {
     const ColourBar& bar = *s.colour_bar;

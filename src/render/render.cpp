@@ -223,7 +223,7 @@ Rendering render(const Scene& scene, const RenderOptions& o) {
   if (labels) out.labels_drawn = draw_labels(img, scene, out.camera, ts);
   out.labels_skipped = static_cast<int>(scene.labels.size()) - out.labels_drawn;
   if (o.caption) draw_caption(img, scene, margin, ts);
-  if (o.legend) draw_legend(img, scene, margin, ts);
+  if (o.legend) draw_legend(img, scene, margin, margin + caption_h, ts);
   return out;
 }
 

@@ -170,6 +170,37 @@ TEST_F(RenderCli, MeshPngAndHexMeshFilesRenderTheSamePicture) {
   EXPECT_NE(full, (Rgb{255, 255, 255}));
 }
 
+TEST_F(RenderCli, SingularGraphIsColouredByValence) {
+  // prism-k has one interior singular edge chain of valence k along its axis: valence 5 is drawn
+  // red, valence 3 blue; neither colour appears for the other prism.
+  const Rgb kValence5{220, 35, 35}, kValence3{40, 90, 230};
+  for (int k : {3, 5}) {
+    const std::string in = path("prism" + std::to_string(k) + ".hexex"), png = path("t.png");
+    ASSERT_EQ(
+        run_cli({"generate", "prism-" + std::to_string(k), "--resolution", "2", "-o", in, "-q"})
+            .exit_code,
+        0);
+    const auto r = run_cli({"render", in, "-o", png, "--what", "tets", "--no-legend",
+                            "--no-caption", "--size", "600", "600", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = r.json();
+    int interior = 0;
+    for (const auto& kind : j["singular_by_kind"])
+      if (!kind["boundary"].get<bool>()) {
+        EXPECT_EQ(kind["quarter_turns"], k);
+        interior += kind["edges"].get<int>();
+      }
+    EXPECT_GT(interior, 0);
+    const Image img = read_png(png);
+    // The axis (possibly cut where a crease in front of it crosses it) in its colour.
+    const int mine = components(img, near(k == 5 ? kValence5 : kValence3, 40), 30);
+    const int other = components(img, near(k == 5 ? kValence3 : kValence5, 40), 1);
+    EXPECT_GE(mine, 1) << "prism-" << k;
+    EXPECT_LE(mine, 3) << "prism-" << k;
+    EXPECT_EQ(other, 0) << "prism-" << k;
+  }
+}
+
 TEST_F(RenderCli, UsageErrorsAreOneJsonObject) {
   const std::string in = l_prism();
   for (const std::vector<std::string>& bad :
