@@ -32,6 +32,9 @@ hexquant_add_stage(hexmesh SOURCES hexmesh/topology.cpp hexmesh/induce.cpp hexme
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp quantize/linear_form.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
+hexquant_add_stage(render SOURCES render/render.cpp render/canvas.cpp render/camera.cpp
+  render/font.cpp render/overlay.cpp render/png.cpp render/hex_scene.cpp render/complex_scene.cpp
+  render/tet_scene.cpp DEPS hexquant::mc hexquant::extract PkgConfig::PNG)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp pipeline/requantize.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
   hexquant::extract hexquant::hexmesh)
@@ -48,7 +51,8 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_quantize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_igm.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_requantize.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_render.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
-  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::hexmesh
+  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::hexmesh hexquant::render
   CLI11::CLI11 nlohmann_json::nlohmann_json)

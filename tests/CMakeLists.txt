@@ -55,3 +55,5 @@ hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipe
   DEPS hexquant::pipeline hexquant::generate)
 hexquant_add_test(hexmesh SOURCES hexmesh/test_hexmesh.cpp hexmesh/test_requantize.cpp
   DEPS hexquant::hexmesh hexquant::extract hexquant::generate)
+hexquant_add_test(render SOURCES render/test_render.cpp render/test_render_cli.cpp
+  DEPS hexquant::render)

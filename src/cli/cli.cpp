@@ -24,6 +24,7 @@ int run(int argc, char** argv) {
   register_igm(app, commands);
   register_mesh(app, commands);
   register_requantize(app, commands);
+  register_render(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

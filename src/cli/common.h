@@ -74,5 +74,6 @@ void register_quantize(CLI::App& app, Commands& commands);
 void register_igm(CLI::App& app, Commands& commands);
 void register_mesh(CLI::App& app, Commands& commands);
 void register_requantize(CLI::App& app, Commands& commands);
+void register_render(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli
