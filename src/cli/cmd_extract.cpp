@@ -14,7 +14,7 @@ struct ExtractCliOptions {
   std::string input, output;
   bool force = false;
   bool require_positive = false;
-  int hausdorff_samples = 3;
+  double hausdorff_accuracy = 0.01;
 };
 
 int run_extract(const ExtractCliOptions& o) {
@@ -49,7 +49,7 @@ int run_extract(const ExtractCliOptions& o) {
 
   const MapReference ref = map_reference(*pm, pa);
   CheckOptions co;
-  co.hausdorff_samples = o.hausdorff_samples;
+  co.hausdorff_accuracy = o.hausdorff_accuracy;
   const HexMeshReport rep = check_hex_mesh(ex->mesh, ref, co);
   stage["check"] = sw.seconds();
   log.info(std::string("checks: ") + (rep.valid_mesh ? "valid" : "INVALID") + ", min scaled Jacobian " +
@@ -116,9 +116,11 @@ void register_extract(CLI::App& app, Commands& commands) {
                 "if it fails a check (the exit code still reports the failure)");
   cmd->add_flag("--require-positive", o->require_positive,
                 "Also fail (exit 1) if a hex has a non-positive scaled Jacobian");
-  cmd->add_option("--hausdorff-samples", o->hausdorff_samples,
-                  "Samples per boundary-quad direction for the Hausdorff distance (default 3)")
-      ->check(CLI::Range(2, 64));
+  cmd->add_option("--hausdorff-accuracy", o->hausdorff_accuracy,
+                  "Relative accuracy of the one-sided Hausdorff distance: refined until its proven "
+                  "upper bound is within this fraction of the realized value (default 0.01; or "
+                  "within 1e-4 x the bbox diagonal)")
+      ->check(CLI::Range(1e-6, 1.0));
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_extract(*o); }});
 }

@@ -52,6 +52,8 @@ Json hex_report_json(const std::string& input, const std::string& output, const 
   j["volume_ratio"] = rep.tet_volume != 0 ? rep.hex_volume / rep.tet_volume : 0.0;
   j["hausdorff"] = rep.hausdorff;
   j["hausdorff_relative"] = rep.hausdorff_relative;
+  j["hausdorff_upper"] = rep.hausdorff_upper;
+  j["hausdorff_converged"] = rep.hausdorff_converged;
   Json in = Json::object();
   in["tets"] = st.tets;
   in["proper_tets"] = st.proper_tets;

@@ -135,8 +135,11 @@ struct MapReference {
 MapReference map_reference(const ParamMesh& pm, const ParamAnalysis& pa);
 
 struct CheckOptions {
-  /// Samples per boundary quad edge for the Hausdorff distance (n x n bilinear samples).
-  int hausdorff_samples = 3;
+  /// Accuracy of the one-sided Hausdorff distance (hex boundary -> tet boundary): refined until
+  /// the proven upper bound exceeds the realized distance by at most this fraction of it, or by
+  /// hausdorff_floor x the bbox diagonal (branch and bound on the bilinear boundary quads).
+  double hausdorff_accuracy = 0.01;
+  double hausdorff_floor = 1e-4;
   bool hausdorff = true;
 };
 
@@ -159,6 +162,8 @@ struct HexMeshReport {
   double hex_volume = 0, tet_volume = 0;
   double hausdorff = 0, hausdorff_relative = 0;  // one-sided, hex boundary -> tet boundary;
                                                  // relative to the tet bbox diagonal
+  double hausdorff_upper = 0;  // proven upper bound (hausdorff is a realized distance)
+  bool hausdorff_converged = true;  // false if the evaluation budget ran out first
   double seconds = 0;
   const StructureCheck* find(const std::string& name) const;
 };

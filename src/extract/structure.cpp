@@ -323,17 +323,16 @@ HexMeshReport check_hex_mesh(const HexMesh& hm, const MapReference& ref,
           hi[j] = std::max(hi[j], p[j]);
         }
     const TriangleTree tree(ref.boundary_triangles);
-    const int n = std::max(2, options.hausdorff_samples);
-    for (const Quad& q : boundary) {
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          const double s = static_cast<double>(i) / (n - 1), t = static_cast<double>(j) / (n - 1);
-          const Vec3d p = ((1 - s) * (1 - t)) * hm.vertices[q[0]] + (s * (1 - t)) * hm.vertices[q[1]] +
-                          (s * t) * hm.vertices[q[2]] + ((1 - s) * t) * hm.vertices[q[3]];
-          rep.hausdorff = std::max(rep.hausdorff, tree.distance(p));
-        }
-      }
-    }
+    std::vector<std::array<Vec3d, 4>> quads;
+    quads.reserve(boundary.size());
+    for (const Quad& q : boundary)
+      quads.push_back({hm.vertices[q[0]], hm.vertices[q[1]], hm.vertices[q[2]], hm.vertices[q[3]]});
+    const auto hd = extract_detail::hausdorff_quads(quads, tree, ref.boundary_triangles,
+                                                    options.hausdorff_accuracy,
+                                                    options.hausdorff_floor * norm(hi - lo));
+    rep.hausdorff = hd.lower;
+    rep.hausdorff_upper = hd.upper;
+    rep.hausdorff_converged = hd.converged;
     const double diag = norm(hi - lo);
     rep.hausdorff_relative = diag > 0 ? rep.hausdorff / diag : 0;
   }

@@ -1,0 +1,339 @@
+// SPDX-License-Identifier: MIT
+// One optimization round in reduced variables (hexopt.md §3.1, §4), flip-free snapping (§4) and
+// the revert closure that keeps every hex's status (§5, "every hex keeps the strongest status it
+// has reached").
+#include "optimize/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/predicates.h"
+
+namespace hexquant::optimize_detail {
+namespace {
+
+// Verdict's corner tets (apex; u-, v-, w-neighbour).
+constexpr int kCornerTets[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                   {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+// Edges of each local direction (u, v, w) in VTK order.
+constexpr int kAxisEdges[3][4][2] = {{{0, 1}, {3, 2}, {4, 5}, {7, 6}},
+                                     {{0, 3}, {1, 2}, {4, 7}, {5, 6}},
+                                     {{0, 4}, {1, 5}, {2, 6}, {3, 7}}};
+
+/// Orthonormal tangent basis of the entity vertex v is constrained to, at position p: the
+/// columns of T (x = p + T y).
+int tangent_frame(const Workspace& ws, int v, const Vec3d& p, Vec3d t[3]) {
+  const VertexClass& c = ws.cls[v];
+  if (c.kind == VertexKind::Interior) {
+    t[0] = {1, 0, 0};
+    t[1] = {0, 1, 0};
+    t[2] = {0, 0, 1};
+    return 3;
+  }
+  if (c.kind == VertexKind::Feature) {
+    const ClosestPoint cp = ws.proj.on_curve(c.curve, p);
+    t[0] = ws.proj.curve_direction(cp.triangle);
+    return 1;
+  }
+  if (c.kind == VertexKind::Surface) {
+    const ClosestPoint cp = ws.proj.on_patch(c.patch, p);
+    const Vec3d n = ws.proj.triangle_normal(cp.triangle);
+    // Any unit vector orthogonal to n, then n x it.
+    const Vec3d a = std::fabs(n[0]) < 0.6 ? Vec3d{1, 0, 0} : Vec3d{0, 1, 0};
+    Vec3d u = cross(n, a);
+    u = (1.0 / norm(u)) * u;
+    t[0] = u;
+    t[1] = cross(n, u);
+    return 2;
+  }
+  return 0;
+}
+
+/// Inverse of the target edge matrix of tet i of a hex: the sub-tet of a box with the hex's mean
+/// edge lengths per local direction (hexopt.md §3.1 "target element", anisotropic).
+std::array<double, 9> target_inverse(const Hex& x, int i) {
+  double len[3];
+  for (int a = 0; a < 3; ++a) {
+    len[a] = 0;
+    for (const auto& e : kAxisEdges[a]) len[a] += 0.25 * norm(x[e[1]] - x[e[0]]);
+    if (!(len[a] > 0)) len[a] = 1e-300;
+  }
+  const std::array<double, 9> e = hex_tet_reference(i);  // columns, unit cube
+  // M = diag(len) E; inverse = E^-1 diag(1/len).
+  const double a = e[0], b = e[3], c = e[6], d = e[1], f = e[4], g = e[7], h = e[2], k = e[5],
+               l = e[8];  // row-major view: M(r, col) = e[3 col + r]
+  const double det = a * (f * l - g * k) - b * (d * l - g * h) + c * (d * k - f * h);
+  // Inverse of E (row-major), then scale columns by 1/len.
+  const double inv[3][3] = {{(f * l - g * k) / det, (c * k - b * l) / det, (b * g - c * f) / det},
+                            {(g * h - d * l) / det, (a * l - c * h) / det, (c * d - a * g) / det},
+                            {(d * k - f * h) / det, (b * h - a * k) / det, (a * f - b * d) / det}};
+  std::array<double, 9> out;  // column-major of inv * diag(1/len)
+  for (int col = 0; col < 3; ++col)
+    for (int r = 0; r < 3; ++r) out[3 * col + r] = inv[r][col] / len[col];
+  return out;
+}
+
+bool corners_positive_at(const HexMesh& m, int h) {
+  return corners_positive(hex_corners(m, h));
+}
+
+}  // namespace
+
+double hex_sj(const Workspace& ws, int h) {
+  return scaled_jacobian(hex_corners(ws.mesh, h));
+}
+
+std::vector<int> free_vertices_around(const Workspace& ws, const std::vector<int>& seed_hexes,
+                                      int rings) {
+  const int nv = ws.mesh.n_vertices();
+  std::vector<char> in(nv, 0);
+  std::vector<int> frontier;
+  for (int h : seed_hexes)
+    for (int v : ws.mesh.hexes[h])
+      if (!in[v]) {
+        in[v] = 1;
+        frontier.push_back(v);
+      }
+  for (int r = 0; r < rings; ++r) {
+    std::vector<int> next;
+    for (int v : frontier)
+      for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
+        for (int w : ws.mesh.hexes[*it])
+          if (!in[w]) {
+            in[w] = 1;
+            next.push_back(w);
+          }
+    frontier.swap(next);
+  }
+  std::vector<int> out;
+  for (int v = 0; v < nv; ++v)
+    if (in[v] && ws.movable(v)) out.push_back(v);
+  return out;
+}
+
+std::vector<int> hexes_touching(const Workspace& ws, const std::vector<int>& free) {
+  std::vector<int> out;
+  for (int v : free)
+    for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it) out.push_back(*it);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+int revert_closure(Workspace& ws, const HexMesh& prev, const std::vector<std::int8_t>& floor,
+                   std::vector<int> hexes) {
+  int restored = 0;
+  std::vector<char> queued(ws.mesh.n_hexes(), 0);
+  for (int h : hexes) queued[h] = 1;
+  while (!hexes.empty()) {
+    std::vector<int> next;
+    for (int h : hexes) queued[h] = 0;
+    for (int h : hexes) {
+      ws.status[h] = hex_status_of(hex_corners(ws.mesh, h), ws.options.certificate_depth);
+      if (ws.status[h] >= floor[h]) continue;
+      for (int v : ws.mesh.hexes[h]) {
+        if (ws.mesh.vertices[v] == prev.vertices[v]) continue;
+        ws.mesh.vertices[v] = prev.vertices[v];
+        ++restored;
+        for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
+          if (!queued[*it]) {
+            queued[*it] = 1;
+            next.push_back(*it);
+          }
+      }
+    }
+    hexes.swap(next);
+  }
+  ws.report.reverted_vertices += restored;
+  return restored;
+}
+
+void snap_vertices(Workspace& ws, const std::vector<int>& verts, const HexMesh& before) {
+  for (int v : verts) {
+    const VertexClass& c = ws.cls[v];
+    if (c.kind != VertexKind::Surface && c.kind != VertexKind::Feature) continue;
+    const Vec3d x_new = ws.mesh.vertices[v], x_old = before.vertices[v];
+    // Guard: incident hexes that are corner-positive before snapping stay so.
+    std::vector<int> guard;
+    for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
+      if (corners_positive_at(ws.mesh, *it)) guard.push_back(*it);
+    bool placed = false;
+    double alpha = 1;
+    for (int k = 0; k <= 10 && !placed; ++k, alpha *= 0.5) {
+      const Vec3d target = (1 - alpha) * x_old + alpha * x_new;
+      ws.mesh.vertices[v] = project(ws.proj, c, target).point;
+      placed = std::all_of(guard.begin(), guard.end(),
+                           [&](int h) { return corners_positive_at(ws.mesh, h); });
+      if (placed && k > 0) ++ws.report.snaps_backtracked;
+    }
+    if (!placed) {
+      ws.mesh.vertices[v] = x_old;
+      ++ws.report.snaps_refused;
+    }
+  }
+}
+
+UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
+                              bool improve_after_untangled) {
+  const HexMesh start = ws.mesh;
+  const std::vector<std::int8_t> floor = ws.status;
+  const int nv = ws.mesh.n_vertices();
+  // Unknowns and the affine map x = c + L y (y = 0 is the current position).
+  AffineMap map;
+  map.constant.resize(3 * static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v)
+    for (int k = 0; k < 3; ++k) map.constant[3 * v + k] = ws.mesh.vertices[v][k];
+  std::vector<char> is_free(nv, 0);
+  std::vector<int> first(nv, -1), count(nv, 0);
+  std::vector<std::array<Vec3d, 3>> frame(nv);
+  int n = 0;
+  for (int v : free) {
+    Vec3d t[3];
+    const int d = tangent_frame(ws, v, ws.mesh.vertices[v], t);
+    if (d == 0) continue;
+    is_free[v] = 1;
+    first[v] = n;
+    count[v] = d;
+    for (int i = 0; i < d; ++i) frame[v][i] = t[i];
+    n += d;
+  }
+  map.n_unknowns = n;
+  map.row_begin.assign(3 * static_cast<std::size_t>(nv) + 1, 0);
+  for (int v = 0; v < nv; ++v)
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t r = 3 * static_cast<std::size_t>(v) + k;
+      map.row_begin[r] = map.col.size();
+      for (int i = 0; i < count[v]; ++i) {
+        if (frame[v][i][k] == 0) continue;
+        map.col.push_back(first[v] + i);
+        map.coef.push_back(frame[v][i][k]);
+      }
+    }
+  map.row_begin[3 * static_cast<std::size_t>(nv)] = map.col.size();
+  // Simplices: the corner tets of every hex touching a free vertex, or its 58 tets.
+  const std::vector<int> hexes = hexes_touching(ws, free);
+  SimplexSet set;
+  for (int h : hexes) {
+    const Hex x = hex_corners(ws.mesh, h);
+    const int nt = ws.use58[h] ? 58 : 8;
+    for (int i = 0; i < nt; ++i) {
+      const auto& t = hex_tets58()[i];
+      set.tets.push_back({ws.mesh.hexes[h][t[0]], ws.mesh.hexes[h][t[1]], ws.mesh.hexes[h][t[2]],
+                          ws.mesh.hexes[h][t[3]]});
+      set.ref_inv.push_back(target_inverse(x, i));
+      set.weight.push_back(8.0 / nt);
+    }
+  }
+  std::vector<double> y(n, 0.0);
+  UntangleOptions uo;
+  uo.improve_after_untangled = improve_after_untangled;
+  uo.time_limit_seconds = std::max(1.0, std::min(60.0, ws.time_left()));
+  uo.logger = ws.options.logger;
+  const UntangleReport rep = untangle(set, map, y, uo);
+  ++ws.report.untangle_calls;
+  ws.report.newton_iterations += rep.newton_iterations;
+  ws.report.eps_schedule.insert(ws.report.eps_schedule.end(), rep.eps_schedule.begin(),
+                                rep.eps_schedule.end());
+  // Apply, snap, restore what lost status.
+  std::vector<int> moved;
+  for (int v : free) {
+    if (!is_free[v]) continue;
+    Vec3d p = start.vertices[v];
+    for (int i = 0; i < count[v]; ++i) p += y[first[v] + i] * frame[v][i];
+    if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;
+    ws.mesh.vertices[v] = p;
+    moved.push_back(v);
+  }
+  snap_vertices(ws, moved, start);
+  revert_closure(ws, start, floor, hexes);
+  return rep;
+}
+
+int improve_minimum(Workspace& ws, int passes) {
+  const int nh = ws.mesh.n_hexes();
+  int accepted = 0;
+  const double beta = 30;  // soft-min sharpness on corner SJ values in [-1, 1]
+  auto local = [&](int v, double* softmin) {
+    double m = 2, s = 0;
+    std::vector<double> vals;
+    for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it) {
+      const Hex x = hex_corners(ws.mesh, *it);
+      for (const auto& t : kCornerTets) {
+        const Vec3d a = x[t[1]] - x[t[0]], b = x[t[2]] - x[t[0]], c = x[t[3]] - x[t[0]];
+        const double l = norm(a) * norm(b) * norm(c);
+        const double sj = l > 0 ? det3(a, b, c) / l : -1;
+        vals.push_back(sj);
+        m = std::min(m, sj);
+      }
+    }
+    for (double q : vals) s += std::exp(-beta * (q - m));
+    if (softmin) *softmin = m - std::log(s) / beta;
+    return m;
+  };
+  for (int pass = 0; pass < passes && ws.time_left() > 0; ++pass) {
+    std::vector<std::pair<double, int>> order;
+    for (int h = 0; h < nh; ++h) order.push_back({hex_sj(ws, h), h});
+    const std::size_t k =
+        std::min<std::size_t>(order.size(), std::max<std::size_t>(16, order.size() / 50));
+    std::partial_sort(order.begin(), order.begin() + k, order.end());
+    int pass_accepted = 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      const int h = order[i].second;
+      for (int v : ws.mesh.hexes[h]) {
+        if (!ws.movable(v)) continue;
+        Vec3d t[3];
+        const Vec3d x0 = ws.mesh.vertices[v];
+        const int d = tangent_frame(ws, v, x0, t);
+        double len = 1e300;
+        for (auto [it, end] = ws.topo.neighbors_of(v); it != end; ++it)
+          len = std::min(len, norm(ws.mesh.vertices[*it] - x0));
+        if (!(len > 0) || len > 1e299) continue;
+        double f0;
+        const double m0 = local(v, &f0);
+        // Central differences of the soft minimum in the reduced coordinates.
+        double g[3] = {0, 0, 0}, gn = 0;
+        const double step = 1e-4 * len;
+        for (int a = 0; a < d; ++a) {
+          double fp, fm;
+          ws.mesh.vertices[v] = x0 + step * t[a];
+          local(v, &fp);
+          ws.mesh.vertices[v] = x0 - step * t[a];
+          local(v, &fm);
+          g[a] = (fp - fm) / (2 * step);
+          gn += g[a] * g[a];
+        }
+        ws.mesh.vertices[v] = x0;
+        gn = std::sqrt(gn);
+        if (!(gn > 0)) continue;
+        std::vector<std::int8_t> before;
+        for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
+          before.push_back(ws.status[*it]);
+        bool ok = false;
+        for (double s = 0.2 * len; s > 1e-4 * len && !ok; s *= 0.5) {
+          Vec3d p = x0;
+          for (int a = 0; a < d; ++a) p += (s * g[a] / gn) * t[a];
+          ws.mesh.vertices[v] = project(ws.proj, ws.cls[v], p).point;
+          if (!(local(v, nullptr) > m0)) continue;
+          ok = true;
+          int j = 0;
+          for (auto [it, end] = ws.topo.hexes_of(v); it != end && ok; ++it, ++j)
+            ok =
+                hex_status_of(hex_corners(ws.mesh, *it), ws.options.certificate_depth) >= before[j];
+        }
+        if (!ok) {
+          ws.mesh.vertices[v] = x0;
+          continue;
+        }
+        int j = 0;
+        for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it, ++j)
+          ws.status[*it] = hex_status_of(hex_corners(ws.mesh, *it), ws.options.certificate_depth);
+        ++pass_accepted;
+      }
+    }
+    accepted += pass_accepted;
+    if (pass_accepted == 0) break;
+  }
+  return accepted;
+}
+
+}  // namespace hexquant::optimize_detail

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+// Internal to the optimize stage: one optimization problem over a set of free vertices (the
+// affine reduction of hexopt.md §4: interior vertices free in 3D, surface vertices in their
+// tangent plane, feature vertices along their curve), flip-free snapping back onto the surface
+// and the revert closure that enforces "no hex loses its status".
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "optimize/detail.h"
+#include "optimize/untangle_api.h"
+
+namespace hexquant::optimize_detail {
+
+/// Everything the phases share.
+struct Workspace {
+  HexMesh mesh;  // current positions
+  const HexTopology& topo;
+  const SurfaceProjector& proj;
+  const std::vector<VertexClass>& cls;
+  const OptimizeOptions& options;
+  OptimizeReport& report;
+  std::vector<std::int8_t> status;  // current per-hex status (hex_status_of)
+  std::vector<char> use58;          // hexes whose 58 tets enter the energy
+  Stopwatch clock;
+  bool movable(int v) const {
+    return cls[v].kind == VertexKind::Interior || cls[v].kind == VertexKind::Surface ||
+           cls[v].kind == VertexKind::Feature;
+  }
+  double time_left() const { return options.time_limit_seconds - clock.seconds(); }
+};
+
+/// Vertices within `rings` hex rings of the seed hexes that may move.
+std::vector<int> free_vertices_around(const Workspace& ws, const std::vector<int>& seed_hexes,
+                                      int rings);
+/// Hexes with at least one vertex in `free`.
+std::vector<int> hexes_touching(const Workspace& ws, const std::vector<int>& free);
+
+/// One untangle/smooth round over the free vertices: builds the affine map and simplex set,
+/// calls untangle(), snaps the moved boundary vertices back (flip-free) and restores vertices
+/// until no hex's status is below its status at the start of the round. Returns the untangler's
+/// report; ws.mesh and ws.status are updated.
+UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
+                              bool improve_after_untangled);
+
+/// Restores vertices of `cur` from `prev` until every hex in `hexes` (and every hex touching a
+/// restored vertex) has status >= floor[h]. Returns the number of restored vertices.
+int revert_closure(Workspace& ws, const HexMesh& prev, const std::vector<std::int8_t>& floor,
+                   std::vector<int> hexes);
+
+/// Projects every constrained vertex onto its patch or curve, flip-free: x(a) = snap((1-a) x_old
+/// + a x_new) for a = 1, 1/2, ..., 2^-10; the first a that keeps every incident hex that was
+/// corner-positive before corner-positive (exact) wins; otherwise x_old is kept.
+void snap_vertices(Workspace& ws, const std::vector<int>& verts, const HexMesh& before);
+
+/// Local pass raising the minimum scaled Jacobian: for the worst hexes, moves each of their
+/// vertices along the gradient of a soft minimum of the corner scaled Jacobians of its hexes,
+/// accepting a move only if that local minimum rises and no hex loses its status.
+int improve_minimum(Workspace& ws, int passes);
+
+/// Scaled Jacobian (8-corner) of hex h at the current positions.
+double hex_sj(const Workspace& ws, int h);
+
+}  // namespace hexquant::optimize_detail
