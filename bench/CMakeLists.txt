@@ -36,3 +36,8 @@ add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE hexquant::pipeline nlohmann_json::nlohmann_json
   hexquant_flags)
 target_compile_definitions(bench_pipeline PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# bench_optimize: the hex geometry stage on the pipeline's meshes (N = 1000, coarsest, scaling).
+add_executable(bench_optimize bench_optimize.cpp)
+target_link_libraries(bench_optimize PRIVATE hexquant::pipeline hexquant::optimize
+  nlohmann_json::nlohmann_json hexquant_flags)
+target_compile_definitions(bench_optimize PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -30,7 +30,7 @@ hexquant_add_stage(optimize SOURCES optimize/hex_validity.cpp optimize/topology.
   DEPS hexquant::extract Eigen3::Eigen TBB::tbb)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
-  hexquant::extract)
+  hexquant::extract hexquant::optimize)
 
 
 # The command-line interface: one cmd_<name>.cpp per command.
@@ -43,7 +43,8 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_quantize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_igm.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_optimize.cpp cli/optimize_report.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
-  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline
+  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::optimize
   CLI11::CLI11 nlohmann_json::nlohmann_json)

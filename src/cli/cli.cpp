@@ -23,6 +23,7 @@ int run(int argc, char** argv) {
   register_quantize(app, commands);
   register_igm(app, commands);
   register_mesh(app, commands);
+  register_optimize(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

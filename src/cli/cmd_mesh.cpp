@@ -4,6 +4,7 @@
 
 #include "cli/common.h"
 #include "cli/extract_report.h"
+#include "cli/optimize_report.h"
 #include "pipeline/pipeline.h"
 
 namespace hexquant::cli {
@@ -15,8 +16,8 @@ struct MeshCliOptions {
   double hexes = 0, scale = 0;
   std::string range = "integer", quantizer = "qgp";
   bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
-  bool require_positive = false;
-  double time_limit = 300;
+  bool require_positive = false, no_optimize = false;
+  double time_limit = 300, hausdorff_accuracy = 0.01;
 };
 
 ArcRange parse_range(const std::string& r) {
@@ -44,6 +45,9 @@ int run_mesh(const MeshCliOptions& o) {
   po.walls_from_input = o.walls_from_input;
   po.quantize_time_limit = o.time_limit;
   po.require_positive_jacobian = o.require_positive;
+  po.optimize = !o.no_optimize;
+  po.hex_check.hausdorff_accuracy = o.hausdorff_accuracy;
+  po.optimization.hausdorff_accuracy = o.hausdorff_accuracy;
   po.logger = log;
   auto r = run_pipeline(std::move(*pm), po);
   if (!r) return report_error(r.error(), o.common);
@@ -130,6 +134,13 @@ int run_mesh(const MeshCliOptions& o) {
     g["barrier_iterations"] = ir.barrier_iterations;
     j["igm"] = g;
   }
+  if (r->optimize_report) {
+    Json opt = optimize_report_json(*r->optimize_report);
+    opt["ran"] = true;
+    j["optimize"] = opt;
+  } else {
+    j["optimize"] = {{"ran", false}};
+  }
   j["written"] = written;
   Json stages = Json::object();
   stages["read"] = read_s;
@@ -188,6 +199,12 @@ void register_mesh(CLI::App& app, Commands& commands) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--require-positive", o->require_positive,
                 "Count hexes with a negative scaled Jacobian as a failed check (default: warn)");
+  cmd->add_flag("--no-optimize", o->no_optimize,
+                "Keep the vertex positions the integer-grid map gives (no hex geometry stage: "
+                "hexes may be inverted)");
+  cmd->add_option("--hausdorff-accuracy", o->hausdorff_accuracy,
+                  "Relative accuracy of the reported Hausdorff distance (default 0.01)")
+      ->check(CLI::Range(1e-6, 1.0));
   cmd->add_option("--igm", o->igm_output, "Also write the integer-grid map (.hexex)");
   cmd->add_flag("--keep-invalid", o->keep_invalid,
                 "Write the hex mesh even if a check failed (exit code stays 1)");

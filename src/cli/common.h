@@ -73,5 +73,6 @@ void register_trace(CLI::App& app, Commands& commands);
 void register_quantize(CLI::App& app, Commands& commands);
 void register_igm(CLI::App& app, Commands& commands);
 void register_mesh(CLI::App& app, Commands& commands);
+void register_optimize(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli

@@ -227,6 +227,9 @@ UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
   std::vector<double> y(n, 0.0);
   UntangleOptions uo;
   uo.improve_after_untangled = improve_after_untangled;
+  // Local rounds are retried with more freedom by the caller: give up early when stalled.
+  uo.stall_rounds = improve_after_untangled ? 20 : 5;
+  uo.max_outer = improve_after_untangled ? 200 : 60;
   uo.time_limit_seconds = std::max(1.0, std::min(60.0, ws.time_left()));
   uo.logger = ws.options.logger;
   const UntangleReport rep = untangle(set, map, y, uo);
@@ -249,9 +252,95 @@ UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
   return rep;
 }
 
+namespace {
+
+/// Boundary quads at each vertex.
+std::vector<std::vector<int>> quads_at_vertices(const Workspace& ws) {
+  std::vector<std::vector<int>> quads_at(ws.mesh.n_vertices());
+  for (int q = 0; q < static_cast<int>(ws.topo.boundary_quads.size()); ++q)
+    for (int v : ws.topo.boundary_quads[q]) quads_at[v].push_back(q);
+  return quads_at;
+}
+
+/// Chord distance at a boundary vertex: the largest distance of its quads' centres and edge
+/// midpoints to the surface (a local proxy of the Hausdorff distance and of the volume error).
+double chord_at(const Workspace& ws, const std::vector<int>& quads) {
+  double m = 0;
+  for (int q : quads) {
+    const auto& c = ws.topo.boundary_quads[q];
+    const Vec3d& a = ws.mesh.vertices[c[0]];
+    const Vec3d& b = ws.mesh.vertices[c[1]];
+    const Vec3d& d = ws.mesh.vertices[c[2]];
+    const Vec3d& e = ws.mesh.vertices[c[3]];
+    const Vec3d samples[5] = {0.25 * (a + b + d + e), 0.5 * (a + b), 0.5 * (b + d), 0.5 * (d + e),
+                              0.5 * (e + a)};
+    for (const Vec3d& p : samples) m = std::max(m, ws.proj.on_boundary(p).distance2);
+  }
+  return std::sqrt(m);
+}
+
+/// Minimum corner scaled Jacobian over the hexes at v.
+double local_min_sj(const Workspace& ws, int v) {
+  double m = 2;
+  for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it) m = std::min(m, hex_sj(ws, *it));
+  return m;
+}
+
+/// True if every hex at v still has at least its recorded status; then records the new ones.
+bool keeps_status(Workspace& ws, int v) {
+  for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
+    if (hex_status_of(hex_corners(ws.mesh, *it), ws.options.certificate_depth) < ws.status[*it])
+      return false;
+  for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
+    ws.status[*it] = hex_status_of(hex_corners(ws.mesh, *it), ws.options.certificate_depth);
+  return true;
+}
+
+}  // namespace
+
+int pull_back(Workspace& ws, const HexMesh& original) {
+  const auto quads_at = quads_at_vertices(ws);
+  int accepted = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    double global_min = 2;
+    for (int h = 0; h < ws.mesh.n_hexes(); ++h) global_min = std::min(global_min, hex_sj(ws, h));
+    std::vector<std::pair<double, int>> moved;
+    for (int v = 0; v < ws.mesh.n_vertices(); ++v)
+      if (ws.topo.boundary_vertex[v] && ws.movable(v) &&
+          !(ws.mesh.vertices[v] == original.vertices[v]))
+        moved.push_back({-norm(ws.mesh.vertices[v] - original.vertices[v]), v});
+    std::sort(moved.begin(), moved.end());
+    int pass_accepted = 0;
+    for (const auto& [neg, v] : moved) {
+      const Vec3d x0 = ws.mesh.vertices[v];
+      const double chord0 = chord_at(ws, quads_at[v]);
+      bool ok = false;
+      for (double t = 1; t >= 0.25 && !ok; t *= 0.5) {
+        const Vec3d target = (1 - t) * x0 + t * original.vertices[v];
+        ws.mesh.vertices[v] =
+            t == 1 ? original.vertices[v] : project(ws.proj, ws.cls[v], target).point;
+        ok = chord_at(ws, quads_at[v]) < chord0 && local_min_sj(ws, v) >= global_min &&
+             keeps_status(ws, v);
+      }
+      if (!ok) {
+        ws.mesh.vertices[v] = x0;
+      } else {
+        ++pass_accepted;
+      }
+    }
+    accepted += pass_accepted;
+    if (pass_accepted == 0) break;
+  }
+  return accepted;
+}
+
 int improve_minimum(Workspace& ws, int passes) {
   const int nh = ws.mesh.n_hexes();
   int accepted = 0;
+  // Chord guard: a boundary vertex may move only if the chord distance of its quads does not
+  // grow (the stage must not make the Hausdorff distance or the volume worse).
+  const auto quads_at = quads_at_vertices(ws);
+  auto chord = [&](int v) { return chord_at(ws, quads_at[v]); };
   const double beta = 30;  // soft-min sharpness on corner SJ values in [-1, 1]
   auto local = [&](int v, double* softmin) {
     double m = 2, s = 0;
@@ -290,6 +379,8 @@ int improve_minimum(Workspace& ws, int passes) {
         if (!(len > 0) || len > 1e299) continue;
         double f0;
         const double m0 = local(v, &f0);
+        const bool guard_chord = !quads_at[v].empty();
+        const double chord0 = guard_chord ? chord(v) : 0;
         // Central differences of the soft minimum in the reduced coordinates.
         double g[3] = {0, 0, 0}, gn = 0;
         const double step = 1e-4 * len;
@@ -314,6 +405,7 @@ int improve_minimum(Workspace& ws, int passes) {
           for (int a = 0; a < d; ++a) p += (s * g[a] / gn) * t[a];
           ws.mesh.vertices[v] = project(ws.proj, ws.cls[v], p).point;
           if (!(local(v, nullptr) > m0)) continue;
+          if (guard_chord && chord(v) > chord0) continue;
           ok = true;
           int j = 0;
           for (auto [it, end] = ws.topo.hexes_of(v); it != end && ok; ++it, ++j)

@@ -59,6 +59,12 @@ void snap_vertices(Workspace& ws, const std::vector<int>& verts, const HexMesh& 
 /// accepting a move only if that local minimum rises and no hex loses its status.
 int improve_minimum(Workspace& ws, int passes);
 
+/// Moves boundary vertices back towards their `original` positions (on the surface) where that
+/// lowers their chord distance, keeps every hex's status and keeps the hexes at the vertex above
+/// the current global minimum scaled Jacobian: untangling frees whole neighbourhoods, and the
+/// boundary part of that freedom costs Hausdorff distance and volume. Returns accepted moves.
+int pull_back(Workspace& ws, const HexMesh& original);
+
 /// Scaled Jacobian (8-corner) of hex h at the current positions.
 double hex_sj(const Workspace& ws, int h);
 

@@ -114,33 +114,48 @@ void phase_time(OptimizeReport& rep, const char* name, Stopwatch& sw) {
 }
 
 /// Rounds over the neighbourhoods of the hexes with status < goal until none is left, nothing
-/// improves for 3 rounds, or the round/time budget is spent.
+/// improves for 3 rounds, or the round/time budget is spent. Boundary vertices stay put until
+/// moving interior vertices alone stops helping: every boundary move can only add chord error
+/// (the bilinear quads leave the curved surface), so it is the second resort.
 void untangle_rounds(Workspace& ws, int goal) {
   const OptimizeOptions& o = ws.options;
   int rings = std::max(1, o.rings), stalls = 0;
+  bool with_boundary = false;
+  auto below = [&](int h) { return ws.status[h] < goal && (goal < 2 || ws.use58[h]); };
   auto count_bad = [&] {
     int n = 0;
-    for (int h = 0; h < ws.mesh.n_hexes(); ++h)
-      n += ws.status[h] < goal && (goal < 2 || ws.use58[h]);
+    for (int h = 0; h < ws.mesh.n_hexes(); ++h) n += below(h);
     return n;
   };
   int prev = count_bad();
   for (int round = 0; round < o.max_rounds && prev > 0 && ws.time_left() > 0; ++round) {
     std::vector<int> bad;
     for (int h = 0; h < ws.mesh.n_hexes(); ++h)
-      if (ws.status[h] < goal && (goal < 2 || ws.use58[h])) bad.push_back(h);
-    const std::vector<int> free = free_vertices_around(ws, bad, rings);
-    if (free.empty()) break;
-    const UntangleReport r = optimize_round(ws, free, false);
-    ++ws.report.rounds;
-    const int now = count_bad();
+      if (below(h)) bad.push_back(h);
+    std::vector<int> free = free_vertices_around(ws, bad, rings);
+    if (!with_boundary)
+      free.erase(std::remove_if(free.begin(), free.end(),
+                                [&](int v) { return ws.topo.boundary_vertex[v] != 0; }),
+                 free.end());
+    int now = prev;
+    std::string stop = "no free vertex";
+    if (!free.empty()) {
+      stop = optimize_round(ws, free, false).stop_reason;
+      ++ws.report.rounds;
+      now = count_bad();
+    }
     o.logger.verbose("optimize: round " + std::to_string(round) + " (goal " + std::to_string(goal) +
-                     ", " + std::to_string(rings) + " rings, " + std::to_string(free.size()) +
-                     " free vertices): " + std::to_string(prev) + " -> " + std::to_string(now) +
-                     " hexes below goal; untangler " + r.stop_reason);
+                     ", " + std::to_string(rings) + " rings, " +
+                     (with_boundary ? "boundary free, " : "boundary fixed, ") +
+                     std::to_string(free.size()) + " free vertices): " + std::to_string(prev) +
+                     " -> " + std::to_string(now) + " hexes below goal; untangler: " + stop);
     if (now >= prev) {
-      rings = std::min(2 * rings, 16);
-      if (++stalls >= 3) break;
+      if (!with_boundary) {
+        with_boundary = true;
+      } else {
+        rings = std::min(2 * rings, 16);
+        if (++stalls >= 3) break;
+      }
     } else {
       stalls = 0;
     }
@@ -261,6 +276,8 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
     }
   }
   phase_time(rep, "smooth", sw);
+  pull_back(ws, mesh);
+  phase_time(rep, "pull_back", sw);
   if (o.improve_min) improve_minimum(ws, o.min_passes);
   phase_time(rep, "improve_min", sw);
 

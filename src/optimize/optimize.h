@@ -115,9 +115,11 @@ struct OptimizeOptions {
   int max_rounds = 12;  // untangle -> snap rounds
   /// Untangle hexes that pass the corner test but fail the exact certificate with their 58 tets.
   bool certify = true;
-  /// Global smoothing of the foldover-free energy after untangling (mean quality).
-  bool smooth = true;
-  /// Local pass raising the minimum scaled Jacobian (worst hexes first).
+  /// Global smoothing of the foldover-free energy after untangling (mean quality); kept only if
+  /// neither the minimum nor the mean scaled Jacobian got worse.
+  bool smooth = false;
+  /// Local pass raising the minimum scaled Jacobian (worst hexes first); boundary vertices move
+  /// only if the chord distance of their quads to the surface does not grow.
   bool improve_min = true;
   int min_passes = 6;
   int certificate_depth = 8;  // subdivision depth cap of certify_hex

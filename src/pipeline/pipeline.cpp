@@ -56,6 +56,50 @@ std::string count_line(const char* what, std::int64_t n) {
   return std::to_string(n) + " " + what;
 }
 
+/// The first failed structural check of a hex mesh report ("" if none).
+std::string failed_check(const HexMeshReport& report) {
+  for (const auto& c : report.checks)
+    if (!c.pass) return "hex mesh check " + c.name + " failed: " + c.detail;
+  return "";
+}
+
+std::string quality_line(const HexMeshReport& report) {
+  char q[96];
+  std::snprintf(q, sizeof q, "min/mean scaled Jacobian %.3f/%.3f, %d negative",
+                report.quality.min_sj, report.quality.mean_sj, report.quality.negative);
+  return q;
+}
+
+/// The hex geometry stage and the re-check of its result (connectivity is unchanged, so the
+/// structural checks must still pass; the quality and measurements are the final ones).
+void optimize_and_check(PipelineResult& r, const ParamMesh& map, const ParamAnalysis& pa,
+                        const PipelineOptions& o, StageClock& clock) {
+  OptimizeOptions oo = o.optimization;
+  oo.logger = o.logger;
+  auto opt = optimize_hex_mesh(*r.mesh, surface_reference(map, pa), oo);
+  if (!opt) {
+    r.failed_stage = "optimize";
+    r.verdict = opt.error().message;
+    return;
+  }
+  const OptimizeReport& rep = opt->report;
+  clock.done("optimize", std::to_string(rep.before.quality.nonpositive) + " -> " +
+                             std::to_string(rep.after.quality.nonpositive) +
+                             " non-positive hexes, " + std::to_string(rep.moved_vertices) +
+                             " vertices moved");
+  const HexMeshReport after = check_hex_mesh(opt->mesh, *r.reference, o.hex_check);
+  clock.done("check_optimized", std::string(after.valid_mesh ? "valid" : "INVALID") +
+                                    " hex mesh, " + quality_line(after));
+  r.extracted_report = r.mesh_report;
+  r.mesh_report = after;
+  r.optimize_report = rep;
+  r.mesh = std::move(opt->mesh);
+  if (!after.valid_mesh) {
+    r.failed_stage = "optimize";
+    r.verdict = "after optimization: " + failed_check(after);
+  }
+}
+
 /// Extraction and hex-mesh check, shared by both quantizers.
 void extract_and_check(PipelineResult& r, const PipelineOptions& o, StageClock& clock) {
   const ParamMesh& map = r.igm->map;
@@ -75,25 +119,27 @@ void extract_and_check(PipelineResult& r, const PipelineOptions& o, StageClock& 
   r.extract_stats = ex->stats;
   r.mesh = std::move(ex->mesh);
   r.mesh_report = report;
-  char q[96];
-  std::snprintf(q, sizeof q, "min/mean scaled Jacobian %.3f/%.3f, %d negative",
-                report.quality.min_sj, report.quality.mean_sj, report.quality.negative);
-  clock.done("check", std::string(report.valid_mesh ? "valid" : "INVALID") + " hex mesh, " + q);
+  clock.done("check", std::string(report.valid_mesh ? "valid" : "INVALID") + " hex mesh, " +
+                          quality_line(report));
   if (!report.valid_mesh) {
     r.failed_stage = "check";
-    for (const auto& c : report.checks) {
-      if (!c.pass) {
-        r.verdict = "hex mesh check " + c.name + " failed: " + c.detail;
-        break;
-      }
-    }
-  } else if (report.quality.negative > 0 && o.require_positive_jacobian) {
-    r.failed_stage = "check";
-    r.verdict = std::to_string(report.quality.negative) + " hexes with negative scaled Jacobian";
-  } else if (r.quantized_hexes() >= 0 && r.mesh->n_hexes() != r.quantized_hexes()) {
+    r.verdict = failed_check(report);
+    return;
+  }
+  if (r.quantized_hexes() >= 0 && r.mesh->n_hexes() != r.quantized_hexes()) {
     r.failed_stage = "check";
     r.verdict = "the hex count " + std::to_string(r.mesh->n_hexes()) +
                 " differs from the quantized volume " + std::to_string(r.quantized_hexes());
+    return;
+  }
+  if (o.optimize) {
+    optimize_and_check(r, map, pa, o, clock);
+    if (!r.ok()) return;
+  }
+  if (r.mesh_report->quality.negative > 0 && o.require_positive_jacobian) {
+    r.failed_stage = o.optimize ? "optimize" : "check";
+    r.verdict =
+        std::to_string(r.mesh_report->quality.negative) + " hexes with negative scaled Jacobian";
   }
 }
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The whole method in one call: seamless map -> motorcycle complex -> quantization -> path
-// constraints -> integer-grid map -> hex mesh, with every stage's result checked before the next
-// one starts (paper Fig. 2), or the classical rounding baseline for comparison.
+// constraints -> integer-grid map -> hex mesh -> hex geometry (src/optimize), with every stage's
+// result checked before the next one starts (paper Fig. 2), or the classical rounding baseline for
+// comparison.
 //
 // Requires: a ParamMesh as read from a .hexex file (sanitized here unless switched off).
 // Produces: PipelineResult: each stage's report, the stage that failed a check (if any), the
@@ -18,6 +19,7 @@
 #include "extract/extract.h"
 #include "igm/igm.h"
 #include "mc/mc.h"
+#include "optimize/optimize.h"
 #include "param/param.h"
 #include "quantize/quantize.h"
 
@@ -51,11 +53,17 @@ struct PipelineOptions {
   InjectivityOptions injectivity;  // for both quantizers
   ExtractOptions extraction;
   CheckOptions hex_check;
+  /// Optimize the hex mesh's geometry after extraction (every hex positive, boundary kept on the
+  /// input surface; src/optimize). Off: the vertex positions the map gives (pre-images of grid
+  /// points).
+  bool optimize = true;
+  OptimizeOptions optimization;
   Logger logger;  // one progress line per stage
 };
 
 struct PipelineStage {
-  std::string name;  // read/sanitize, complex, quantize, path_constraints, igm, extract, check
+  std::string name;  // read/sanitize, complex, quantize, path_constraints, igm, extract, check,
+                     // optimize, check_optimized
   double seconds = 0;
 };
 
@@ -76,7 +84,9 @@ struct PipelineResult {
   // Hex mesh.
   std::optional<HexMesh> mesh;
   std::optional<ExtractStats> extract_stats;
-  std::optional<HexMeshReport> mesh_report;
+  std::optional<HexMeshReport> mesh_report;         // of the final mesh (after optimize)
+  std::optional<HexMeshReport> extracted_report;    // of the extracted mesh (before optimize)
+  std::optional<OptimizeReport> optimize_report;
   std::optional<MapReference> reference;  // what the hex mesh was checked against
   /// Empty if every check passed; otherwise the stage whose result failed its check and why.
   std::string failed_stage, verdict;
