@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace hexquant::extract_detail {
 
@@ -61,6 +62,12 @@ TriangleTree::TriangleTree(std::vector<std::array<Vec3d, 3>> triangles, std::vec
   if (!tris_.empty()) {
     nodes_.reserve(2 * tris_.size());
     build(0, static_cast<int>(tris_.size()));
+    const int max_id = *std::max_element(ids_.begin(), ids_.end());
+    if (max_id >= 0 && max_id < (1 << 30)) {
+      position_of_id_.assign(static_cast<std::size_t>(max_id) + 1, -1);
+      for (int i = 0; i < static_cast<int>(ids_.size()); ++i)
+        if (ids_[i] >= 0) position_of_id_[ids_[i]] = i;
+    }
   }
 }
 
@@ -138,10 +145,16 @@ void TriangleTree::query(int node, const Vec3d& p, ClosestPoint& best) const {
   if (d_second < best.distance2) query(second, p, best);
 }
 
-ClosestPoint TriangleTree::closest(const Vec3d& p) const {
+ClosestPoint TriangleTree::closest(const Vec3d& p, int hint) const {
   ClosestPoint best;
   best.distance2 = std::numeric_limits<double>::infinity();
-  if (!tris_.empty()) query(0, p, best);
+  if (tris_.empty()) return best;
+  if (hint >= 0 && hint < static_cast<int>(position_of_id_.size()) && position_of_id_[hint] >= 0) {
+    const auto& t = tris_[position_of_id_[hint]];
+    const Vec3d q = closest_point_on_triangle(p, t[0], t[1], t[2]);
+    best = {q, dot(p - q, p - q), hint};
+  }
+  query(0, p, best);
   return best;
 }
 
@@ -154,11 +167,19 @@ double TriangleTree::distance(const Vec3d& p) const {
 namespace hexquant::extract_detail {
 namespace {
 
-/// A square [s0, s0 + size] x [t0, t0 + size] of one quad's parameter domain with its bound.
+/// A distance query's answer at one sample point.
+struct Sample {
+  double d = 0;
+  int tri = -1;
+};
+
+/// A square [s0, s0 + size] x [t0, t0 + size] of one quad's parameter domain with its bound and
+/// its samples (corners 00, 10, 11, 01, then the centre).
 struct SubPatch {
-  double upper;
-  int quad;
-  double s0, t0, size;
+  double upper = 0;
+  int quad = 0;
+  double s0 = 0, t0 = 0, size = 1;
+  Sample smp[5];
   bool operator<(const SubPatch& o) const { return upper < o.upper; }
 };
 
@@ -223,6 +244,84 @@ double pair_bound(const Vec3d* c, const Tri& a, const Tri& b, const Vec3d& e0, c
   return std::max(hull_max(side_a, na_pts, a, cap), hull_max(side_b, nb_pts, b, cap));
 }
 
+/// The star of each triangle vertex (vertices identified by equal coordinates), for the bound
+/// near a vertex of a flat region: if the star lies within `delta` of a plane through the vertex
+/// and its projection covers the disc of radius `radius` around the vertex (the projected fan
+/// turns once around it), every point q whose projection is in that disc is within
+/// |dist(q, plane)| + delta of the star.
+struct Stars {
+  std::vector<Vec3d> point;                 // unique vertices
+  std::vector<std::array<int, 3>> corner;   // per triangle: vertex ids
+  std::vector<Vec3d> normal;                // unit, per vertex (zero if unusable)
+  std::vector<double> delta, radius;        // per vertex
+
+  explicit Stars(const std::vector<Tri>& tris) {
+    std::vector<std::pair<std::array<double, 3>, int>> keys;
+    keys.reserve(3 * tris.size());
+    for (int t = 0; t < static_cast<int>(tris.size()); ++t)
+      for (int k = 0; k < 3; ++k) keys.push_back({tris[t][k].c, 3 * t + k});
+    std::sort(keys.begin(), keys.end());
+    corner.resize(tris.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (i == 0 || keys[i].first != keys[i - 1].first) point.push_back(tris[keys[i].second / 3][keys[i].second % 3]);
+      corner[keys[i].second / 3][keys[i].second % 3] = static_cast<int>(point.size()) - 1;
+    }
+    const int nv = static_cast<int>(point.size());
+    std::vector<std::vector<int>> star(nv);
+    for (int t = 0; t < static_cast<int>(tris.size()); ++t)
+      for (int k = 0; k < 3; ++k) star[corner[t][k]].push_back(t);
+    normal.assign(nv, {0, 0, 0});
+    delta.assign(nv, 0);
+    radius.assign(nv, 0);
+    for (int v = 0; v < nv; ++v) {
+      Vec3d n{0, 0, 0};
+      for (int t : star[v]) n += cross(tris[t][1] - tris[t][0], tris[t][2] - tris[t][0]);
+      const double ln = norm(n);
+      if (!(ln > 0)) continue;
+      n = (1.0 / ln) * n;
+      const Vec3d& o = point[v];
+      // Projected fan: each triangle contributes the angle at v between its two other corners;
+      // they must be consistently oriented and sum to one full turn.
+      double turn = 0, d = 0, r = 1e300;
+      bool ok = true;
+      for (int t : star[v]) {
+        int k = 0;
+        while (corner[t][k] != v) ++k;
+        const Vec3d a = tris[t][(k + 1) % 3] - o, b = tris[t][(k + 2) % 3] - o;
+        const Vec3d pa = a - dot(a, n) * n, pb = b - dot(b, n) * n;
+        const double sn = dot(cross(pa, pb), n), cs = dot(pa, pb);
+        if (!(sn > 0)) ok = false;
+        turn += std::atan2(sn, cs);
+        d = std::max({d, std::fabs(dot(a, n)), std::fabs(dot(b, n))});
+        // Distance from v to the projected link segment (pa, pb).
+        const Vec3d e = pb - pa;
+        const double l = dot(e, e);
+        const double u = l > 0 ? std::clamp(-dot(pa, e) / l, 0.0, 1.0) : 0.0;
+        r = std::min(r, norm(pa + u * e));
+      }
+      if (!ok || std::fabs(turn - 2 * std::numbers::pi) > 1e-9) continue;
+      normal[v] = n;
+      delta[v] = d;
+      radius[v] = r;
+    }
+  }
+
+  /// Bound on the distance to the soup over the hull of c[0..3] from the star of v, or infinity.
+  double bound(int v, const Vec3d* c) const {
+    if (!(radius[v] > 0)) return 1e300;
+    const Vec3d& n = normal[v];
+    double h = 0;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3d x = c[i] - point[v];
+      const double z = dot(x, n);
+      // Projected distance below the radius, with a relative margin for rounding.
+      if (norm(x - z * n) >= (1 - 1e-9) * radius[v]) return 1e300;
+      h = std::max(h, std::fabs(z));
+    }
+    return h + delta[v];
+  }
+};
+
 }  // namespace
 
 HausdorffBound hausdorff_quads(const std::vector<std::array<Vec3d, 4>>& quads,
@@ -231,27 +330,25 @@ HausdorffBound hausdorff_quads(const std::vector<std::array<Vec3d, 4>>& quads,
                                double absolute, std::int64_t max_evaluations) {
   HausdorffBound out;
   if (quads.empty() || tree.empty()) return out;
-  // Upper bound of the distance over the sub-patch with parameter square (s0, t0, size), from its
-  // corners and centre; updates the realized maximum `out.lower`.
-  auto bound = [&](int qi, double s0, double t0, double size) {
-    const auto& q = quads[qi];
-    const Vec3d pts[5] = {bilinear(q, s0, t0), bilinear(q, s0 + size, t0),
-                          bilinear(q, s0 + size, t0 + size), bilinear(q, s0, t0 + size),
-                          bilinear(q, s0 + 0.5 * size, t0 + 0.5 * size)};
-    int cand[5];
-    double radius = 0, d_centre = 0;
-    for (int i = 0; i < 5; ++i) {
-      const ClosestPoint c = tree.closest(pts[i]);
-      ++out.evaluations;
-      cand[i] = c.triangle;
-      const double d = std::sqrt(c.distance2);
-      out.lower = std::max(out.lower, d);
-      if (i < 4) radius = std::max(radius, norm(pts[i] - pts[4]));
-      if (i == 4) d_centre = d;
-    }
+  const Stars stars(triangles);
+  // One distance query (the realized maximum `out.lower` is updated).
+  auto eval = [&](const Vec3d& p, Sample& smp, int hint) {
+    const ClosestPoint c = tree.closest(p, hint);
+    ++out.evaluations;
+    smp.d = std::sqrt(c.distance2);
+    smp.tri = c.triangle;
+    out.lower = std::max(out.lower, smp.d);
+  };
+  // Upper bound of the distance over a sub-patch from its corners and centre (samples 0-3 the
+  // corners in cyclic order, 4 the centre).
+  auto bound = [&](const Vec3d* pts, const Sample* smp) {
+    double radius = 0;
+    for (int i = 0; i < 4; ++i) radius = std::max(radius, norm(pts[i] - pts[4]));
     // 1-Lipschitz: the sub-patch lies in the convex hull of its corners, within `radius` of the
     // centre.
-    double ub = d_centre + radius;
+    double ub = smp[4].d + radius;
+    int cand[5];
+    for (int i = 0; i < 5; ++i) cand[i] = smp[i].tri;
     std::sort(cand, cand + 5);
     const int n = static_cast<int>(std::unique(cand, cand + 5) - cand);
     for (int k = 0; k < n; ++k)
@@ -263,12 +360,36 @@ HausdorffBound hausdorff_quads(const std::vector<std::array<Vec3d, 4>>& quads,
         if (shared_edge(triangles[cand[k]], triangles[cand[l]], e0, e1))
           ub = std::min(ub, pair_bound(pts, triangles[cand[k]], triangles[cand[l]], e0, e1, ub));
       }
+    for (int k = 0; k < n; ++k)
+      if (cand[k] >= 0)
+        for (int v : stars.corner[cand[k]]) ub = std::min(ub, stars.bound(v, pts));
     return ub;
+  };
+  auto make = [&](int qi, double s0, double t0, double size, const Sample* known, int known_mask) {
+    SubPatch sp;
+    sp.quad = qi;
+    sp.s0 = s0;
+    sp.t0 = t0;
+    sp.size = size;
+    const auto& q = quads[qi];
+    const double ps[5][2] = {{s0, t0}, {s0 + size, t0}, {s0 + size, t0 + size}, {s0, t0 + size},
+                             {s0 + 0.5 * size, t0 + 0.5 * size}};
+    Vec3d pts[5];
+    for (int i = 0; i < 5; ++i) {
+      pts[i] = bilinear(q, ps[i][0], ps[i][1]);
+      if (known_mask & (1 << i)) {
+        sp.smp[i] = known[i];
+      } else {
+        eval(pts[i], sp.smp[i], known_mask ? known[0].tri : (i > 0 ? sp.smp[0].tri : -1));
+      }
+    }
+    sp.upper = bound(pts, sp.smp);
+    return sp;
   };
   std::vector<SubPatch> heap;
   heap.reserve(quads.size());
   for (int qi = 0; qi < static_cast<int>(quads.size()); ++qi)
-    heap.push_back({bound(qi, 0, 0, 1), qi, 0, 0, 1});
+    heap.push_back(make(qi, 0, 0, 1, nullptr, 0));
   std::make_heap(heap.begin(), heap.end());
   auto gap_ok = [&](double ub) {
     return ub <= out.lower + std::max(relative * out.lower, absolute);
@@ -286,10 +407,20 @@ HausdorffBound hausdorff_quads(const std::vector<std::array<Vec3d, 4>>& quads,
       out.converged = false;
       return out;
     }
-    const double h = 0.5 * top.size;
-    for (int c = 0; c < 4; ++c) {
-      const double s0 = top.s0 + (c & 1) * h, t0 = top.t0 + (c >> 1) * h;
-      heap.push_back({bound(top.quad, s0, t0, h), top.quad, s0, t0, h});
+    // Children reuse the parent's corners and centre; the four edge midpoints are shared.
+    const double h = 0.5 * top.size, s0 = top.s0, t0 = top.t0;
+    const auto& q = quads[top.quad];
+    Sample mid[4];  // bottom, right, top, left edge midpoints
+    const double mp[4][2] = {{s0 + h, t0}, {s0 + 2 * h, t0 + h}, {s0 + h, t0 + 2 * h}, {s0, t0 + h}};
+    for (int i = 0; i < 4; ++i) eval(bilinear(q, mp[i][0], mp[i][1]), mid[i], top.smp[4].tri);
+    const Sample* c = top.smp;  // 0-3 corners (00, 10, 11, 01), 4 centre
+    const Sample kids[4][4] = {{c[0], mid[0], c[4], mid[3]},
+                               {mid[0], c[1], mid[1], c[4]},
+                               {c[4], mid[1], c[2], mid[2]},
+                               {mid[3], c[4], mid[2], c[3]}};
+    const double origin[4][2] = {{s0, t0}, {s0 + h, t0}, {s0 + h, t0 + h}, {s0, t0 + h}};
+    for (int k = 0; k < 4; ++k) {
+      heap.push_back(make(top.quad, origin[k][0], origin[k][1], h, kids[k], 0xf));
       std::push_heap(heap.begin(), heap.end());
     }
   }

@@ -29,8 +29,9 @@ class TriangleTree {
   TriangleTree(std::vector<std::array<Vec3d, 3>> triangles, std::vector<int> ids);
   /// Distance from p to the nearest triangle (infinity if there are none).
   double distance(const Vec3d& p) const;
-  /// Closest point on the nearest triangle (distance2 = infinity if there are none).
-  ClosestPoint closest(const Vec3d& p) const;
+  /// Closest point on the nearest triangle (distance2 = infinity if there are none). `hint`: the
+  /// id of a triangle likely to be near (its distance starts the search; -1 for none).
+  ClosestPoint closest(const Vec3d& p, int hint = -1) const;
   bool empty() const { return tris_.empty(); }
   int size() const { return static_cast<int>(tris_.size()); }
 
@@ -44,6 +45,7 @@ class TriangleTree {
   void query(int node, const Vec3d& p, ClosestPoint& best) const;
   std::vector<std::array<Vec3d, 3>> tris_;
   std::vector<int> ids_;
+  std::vector<int> position_of_id_;  // ids_[position_of_id_[id]] == id (-1: not in the tree)
   std::vector<Node> nodes_;
 };
 

@@ -22,14 +22,21 @@ std::vector<std::array<Vec3d, 4>> boundary_quads(const HexMesh& m, const HexTopo
   return q;
 }
 
+/// Quality, exact validity (per-hex status in `status` if given), volume and, unless `same_as`
+/// says the boundary did not move, the Hausdorff distance.
 GeometryStats measure(const HexMesh& m, const HexTopology& topo, const SurfaceProjector& proj,
-                      const std::vector<VertexClass>& cls, const OptimizeOptions& o) {
+                      const std::vector<VertexClass>& cls, const OptimizeOptions& o,
+                      std::vector<std::int8_t>* status = nullptr,
+                      const GeometryStats* same_boundary = nullptr) {
   GeometryStats g;
   const SurfaceReference& ref = proj.reference();
   g.quality = hex_quality(m);
+  if (status) status->assign(m.n_hexes(), 0);
   for (int h = 0; h < m.n_hexes(); ++h) {
     const Hex x = hex_corners(m, h);
     const HexCertificate c = certify_hex(x, o.certificate_depth);
+    if (status)
+      (*status)[h] = std::string(c.method) == "corner" ? 0 : (c.status == HexValidity::Valid ? 2 : 1);
     g.corner_negative += std::string(c.method) == "corner";
     g.certified += c.status == HexValidity::Valid;
     g.invalid += c.status == HexValidity::Invalid;
@@ -39,10 +46,18 @@ GeometryStats measure(const HexMesh& m, const HexTopology& topo, const SurfacePr
   }
   g.volume_ratio = ref.volume != 0 ? g.volume / ref.volume : 0;
   const double diag = ref.diagonal();
-  if (!proj.boundary_tree().empty()) {
+  if (same_boundary) {
+    g.hausdorff = same_boundary->hausdorff;
+    g.hausdorff_upper = same_boundary->hausdorff_upper;
+    g.hausdorff_relative = same_boundary->hausdorff_relative;
+  } else if (o.hausdorff && !proj.boundary_tree().empty()) {
     const auto hd = extract_detail::hausdorff_quads(boundary_quads(m, topo), proj.boundary_tree(),
                                                     proj.boundary_triangles(), o.hausdorff_accuracy,
                                                     o.hausdorff_floor * diag);
+    o.logger.verbose("optimize: Hausdorff " + std::to_string(hd.lower) + " <= " +
+                     std::to_string(hd.upper) + " after " + std::to_string(hd.evaluations) +
+                     " distance queries on " + std::to_string(topo.boundary_quads.size()) +
+                     " quads");
     g.hausdorff = hd.lower;
     g.hausdorff_upper = hd.upper;
     g.hausdorff_relative = diag > 0 ? hd.lower / diag : 0;
@@ -224,26 +239,22 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
     rep.corner_vertices += cls[v].kind == VertexKind::Corner || cls[v].kind == VertexKind::Fixed;
   }
   phase_time(rep, "classify", sw);
-  rep.before = measure(mesh, topo, proj, cls, o);
+  std::vector<std::int8_t> status;
+  rep.before = measure(mesh, topo, proj, cls, o, &status);
   phase_time(rep, "measure_before", sw);
 
-  Workspace ws{mesh,
-               topo,
-               proj,
-               cls,
-               o,
-               rep,
-               hex_status(mesh, o.certificate_depth),
-               std::vector<char>(mesh.n_hexes(), 0),
-               Stopwatch()};
+  Workspace ws{mesh, topo, proj, cls, o, rep, std::move(status),
+               std::vector<char>(mesh.n_hexes(), 0), Stopwatch()};
   const std::vector<std::int8_t> status0 = ws.status;
 
-  // Snap constrained vertices that are not on their entity (meshes of other tools).
+  // Snap constrained vertices that are not on their entity (meshes of other tools; extracted
+  // vertices are within rounding of it and stay where they are).
   {
+    const double snap2 = (0.01 * tol) * (0.01 * tol);
     std::vector<int> off;
     for (int v = 0; v < mesh.n_vertices(); ++v)
       if ((cls[v].kind == VertexKind::Surface || cls[v].kind == VertexKind::Feature) &&
-          project(proj, cls[v], mesh.vertices[v]).distance2 > 0)
+          project(proj, cls[v], mesh.vertices[v]).distance2 > snap2)
         off.push_back(v);
     if (!off.empty()) {
       for (int v : off) ws.mesh.vertices[v] = project(proj, cls[v], mesh.vertices[v]).point;
@@ -287,7 +298,10 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
   for (int h = 0; h < mesh.n_hexes(); ++h)
     if (ws.status[h] == 0) rep.unfixed.push_back({h, unfixed_reason(ws, h), hex_sj(ws, h)});
   phase_time(rep, "verify", sw);
-  rep.after = measure(ws.mesh, topo, proj, cls, o);
+  bool boundary_moved = false;
+  for (int v = 0; v < mesh.n_vertices() && !boundary_moved; ++v)
+    boundary_moved = topo.boundary_vertex[v] && !(ws.mesh.vertices[v] == mesh.vertices[v]);
+  rep.after = measure(ws.mesh, topo, proj, cls, o, nullptr, boundary_moved ? nullptr : &rep.before);
   phase_time(rep, "measure_after", sw);
   if (rep.stop_reason.empty())
     rep.stop_reason = rep.unfixed.empty() ? "all hexes positive" : "hexes left non-positive";

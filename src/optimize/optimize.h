@@ -127,6 +127,9 @@ struct OptimizeOptions {
   /// the lower bound, or <= hausdorff_floor x bbox diagonal).
   double hausdorff_accuracy = 0.01;
   double hausdorff_floor = 1e-4;
+  /// Measure the Hausdorff distance before and after (off: left 0, e.g. when the caller's own
+  /// check measures it).
+  bool hausdorff = true;
   /// Snap/verification tolerance for boundary vertices, relative to the bbox diagonal.
   double surface_tolerance = 1e-9;
   double time_limit_seconds = 120;

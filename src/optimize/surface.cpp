@@ -399,6 +399,25 @@ Vec3Q closest_exact(const Vec3Q& p, const Vec3Q& a, const Vec3Q& b, const Vec3Q&
 
 bool within_distance_exact(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c,
                            double tol2) {
+  // Filter: a point of the closed triangle within the tolerance decides "yes". The double closest
+  // point's barycentric coordinates are clamped into the triangle, so x = a + v (b - a) + w (c - a)
+  // is in it up to the rounding of 1 - v (u |c - a|); |p - x| is evaluated with an error below
+  // 16u (|p| + |a| + |b - a| + |c - a|) (a few operations on values bounded by that sum).
+  {
+    const Vec3d q = extract_detail::closest_point_on_triangle(p, a, b, c);
+    const Vec3d e1 = b - a, e2 = c - a, r = q - a;
+    const double g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2);
+    const double det = g11 * g22 - g12 * g12;
+    if (det > 0) {
+      const double r1 = dot(r, e1), r2 = dot(r, e2);
+      const double v = std::clamp((g22 * r1 - g12 * r2) / det, 0.0, 1.0);
+      const double w = std::clamp((g11 * r2 - g12 * r1) / det, 0.0, 1.0 - v);
+      const Vec3d x = a + v * e1 + w * e2;
+      const double scale = norm(p) + norm(a) + std::sqrt(g11) + std::sqrt(g22);
+      const double d = norm(p - x) + 2e-15 * scale;
+      if (std::isfinite(d) && d * d <= tol2) return true;
+    }
+  }
   const Vec3Q pq = q_of(p);
   const Vec3Q q = closest_exact(pq, q_of(a), q_of(b), q_of(c));
   const Vec3Q d = pq - q;

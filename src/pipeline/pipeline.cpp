@@ -76,6 +76,7 @@ void optimize_and_check(PipelineResult& r, const ParamMesh& map, const ParamAnal
                         const PipelineOptions& o, StageClock& clock) {
   OptimizeOptions oo = o.optimization;
   oo.logger = o.logger;
+  oo.hausdorff = false;  // measured by check_hex_mesh before and after
   auto opt = optimize_hex_mesh(*r.mesh, surface_reference(map, pa), oo);
   if (!opt) {
     r.failed_stage = "optimize";
@@ -93,6 +94,13 @@ void optimize_and_check(PipelineResult& r, const ParamMesh& map, const ParamAnal
   r.extracted_report = r.mesh_report;
   r.mesh_report = after;
   r.optimize_report = rep;
+  auto copy_hausdorff = [](GeometryStats& g, const HexMeshReport& h) {
+    g.hausdorff = h.hausdorff;
+    g.hausdorff_upper = h.hausdorff_upper;
+    g.hausdorff_relative = h.hausdorff_relative;
+  };
+  copy_hausdorff(r.optimize_report->before, *r.extracted_report);
+  copy_hausdorff(r.optimize_report->after, after);
   r.mesh = std::move(opt->mesh);
   if (!after.valid_mesh) {
     r.failed_stage = "optimize";
