@@ -7,7 +7,8 @@
 //     integer-grid map's surface, then the extract structural checks on the result. Columns:
 //     hexes, non-positive hexes (8-corner SJ <= 0) before -> after, min and mean SJ before ->
 //     after, certified (exact) after, hex/tet volume, Hausdorff (relative, accurate) before ->
-//     after, unfixed reasons, CPU seconds of the pipeline and of the stage, stage share.
+//     after, unfixed reasons, CPU seconds of the pipeline and of the stage (optimize_hex_mesh +
+//     check_hex_mesh of its result, as run_pipeline runs it), stage share.
 //   bench_optimize --coarsest [--targets bench/RESULTS-pipeline.md] [...]
 //     The same at the coarsest valid target N of each file, read from the "ours" N column of
 //     section 2 of RESULTS-pipeline.md.
@@ -153,23 +154,28 @@ Row run_file(const std::string& rel, double n, bool traced, const Config& c) {
   row.hexes = r->mesh->n_hexes();
   const ParamMesh& map = r->igm->map;
   const ParamAnalysis pa = analyze(map);
+  // As the pipeline runs the stage: optimize without its own Hausdorff measurement, then the
+  // extract checks (with the accurate Hausdorff distance) of the result.
   OptimizeOptions oo;
+  oo.hausdorff = false;
   if (c.verbose) oo.logger = Logger::stderr_logger(LogLevel::Verbose);
   Stopwatch sw;
   const double c1 = cpu_seconds();
   auto opt = optimize_hex_mesh(*r->mesh, surface_reference(map, pa), oo);
-  row.stage_cpu = cpu_seconds() - c1;
-  row.stage_wall = sw.seconds();
   if (!opt) {
     row.failed = "optimize: " + opt.error().message;
     return row;
   }
+  const HexMeshReport check = check_hex_mesh(opt->mesh, *r->reference);
+  row.stage_cpu = cpu_seconds() - c1;
+  row.stage_wall = sw.seconds();
   row.ran = true;
   row.before = opt->report.before;
   row.after = opt->report.after;
+  row.before.hausdorff_relative = r->mesh_report->hausdorff_relative;
+  row.after.hausdorff_relative = check.hausdorff_relative;
   row.unfixed = static_cast<int>(opt->report.unfixed.size());
   for (const auto& u : opt->report.unfixed) ++row.reasons[u.reason];
-  const HexMeshReport check = check_hex_mesh(opt->mesh, *r->reference);
   row.checks_pass = check.valid_mesh;
   return row;
 }

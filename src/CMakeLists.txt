@@ -29,8 +29,8 @@ hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
 hexquant_add_stage(optimize SOURCES optimize/hex_validity.cpp optimize/topology.cpp
-  optimize/surface.cpp optimize/geometry.cpp optimize/optimize.cpp optimize/untangle_standin.cpp
-  DEPS hexquant::extract Eigen3::Eigen TBB::tbb)
+  optimize/surface.cpp optimize/geometry.cpp optimize/optimize.cpp
+  DEPS hexquant::extract hexquant::untangle Eigen3::Eigen TBB::tbb)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
   hexquant::extract hexquant::optimize)

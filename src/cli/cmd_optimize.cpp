@@ -2,93 +2,14 @@
 // hexquant optimize IN.(mesh|vtk|ovm) --reference TETS.hexex -o OUT.(mesh|vtk|ovm): the hex
 // geometry stage (src/optimize) on any hex mesh.
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "cli/common.h"
 #include "cli/optimize_report.h"
+#include "io/hex_mesh_io.h"
 #include "optimize/optimize.h"
 
 namespace hexquant::cli {
 namespace {
-
-// TEMPORARY: minimal MEDIT/VTK readers until io/hex_mesh_io.h lands on main.
-Result<HexMesh> read_hex_mesh_private(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return make_error(ErrorCode::Io, path + ": cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  std::istringstream is(text);
-  HexMesh m;
-  auto bad = [&](const std::string& what) {
-    return make_error(ErrorCode::MalformedInput, path + ": " + what);
-  };
-  const bool vtk = path.size() >= 4 && path.substr(path.size() - 4) == ".vtk";
-  std::string tok;
-  if (!vtk) {
-    while (is >> tok) {
-      if (tok == "Vertices") {
-        long long n;
-        if (!(is >> n) || n < 0 || n > static_cast<long long>(text.size()))
-          return bad("bad vertex count");
-        for (long long i = 0; i < n; ++i) {
-          Vec3d p;
-          int ref;
-          if (!(is >> p[0] >> p[1] >> p[2] >> ref)) return bad("truncated Vertices");
-          m.vertices.push_back(p);
-        }
-      } else if (tok == "Hexahedra") {
-        long long n;
-        if (!(is >> n) || n < 0 || n > static_cast<long long>(text.size()))
-          return bad("bad hex count");
-        for (long long i = 0; i < n; ++i) {
-          std::array<int, 8> h;
-          int ref;
-          for (int& v : h) {
-            if (!(is >> v)) return bad("truncated Hexahedra");
-            --v;
-          }
-          if (!(is >> ref)) return bad("truncated Hexahedra");
-          m.hexes.push_back(h);
-        }
-      }
-    }
-  } else {
-    while (is >> tok) {
-      if (tok == "POINTS") {
-        long long n;
-        std::string type;
-        if (!(is >> n >> type) || n < 0 || n > static_cast<long long>(text.size()))
-          return bad("bad POINTS");
-        for (long long i = 0; i < n; ++i) {
-          Vec3d p;
-          if (!(is >> p[0] >> p[1] >> p[2])) return bad("truncated POINTS");
-          m.vertices.push_back(p);
-        }
-      } else if (tok == "CELLS") {
-        long long n, size;
-        if (!(is >> n >> size) || n < 0 || n > static_cast<long long>(text.size()))
-          return bad("bad CELLS");
-        for (long long i = 0; i < n; ++i) {
-          int k;
-          if (!(is >> k) || k != 8) return bad("only hexahedra (8 corners) are supported");
-          std::array<int, 8> h;
-          for (int& v : h)
-            if (!(is >> v)) return bad("truncated CELLS");
-          m.hexes.push_back(h);
-        }
-      } else if (tok == "CELL_TYPES") {
-        break;
-      }
-    }
-  }
-  for (const auto& h : m.hexes)
-    for (int v : h)
-      if (v < 0 || v >= m.n_vertices()) return bad("a hex corner index is out of range");
-  if (m.hexes.empty()) return bad("no hexahedra");
-  return m;
-}
 
 struct OptimizeCliOptions {
   CommonOptions common;
@@ -103,8 +24,9 @@ int run_optimize(const OptimizeCliOptions& o) {
   const Logger log = o.common.logger();
   auto format = hex_format_for(o.output);
   if (!format) return report_error(format.error(), o.common);
-  auto in = read_hex_mesh_private(o.input);
-  if (!in) return report_error(in.error(), o.common);
+  auto file = read_hex_mesh(o.input);
+  if (!file) return report_error(file.error(), o.common);
+  const HexMesh* in = &file->mesh;
   log.info("read: " + std::to_string(in->n_hexes()) + " hexes from " + o.input);
   SurfaceReference ref;
   if (o.self_reference) {
@@ -191,7 +113,7 @@ void register_optimize(CLI::App& app, Commands& commands) {
       "positive, boundary vertices staying on the reference surface, feature vertices on its "
       "feature curves, corners fixed; then raise the scaled Jacobian without inverting any hex. "
       "Exit 0 only if every hex is positive (else 1, nothing written unless --keep-invalid)");
-  cmd->add_option("IN", o->input, "Input hex mesh (.mesh or .vtk)")
+  cmd->add_option("IN", o->input, "Input hex mesh (.mesh, .vtk or .ovm)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--reference", o->reference,

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "optimize/detail.h"
-#include "optimize/untangle_api.h"
+#include "untangle/untangle.h"
 
 namespace hexquant::optimize_detail {
 
