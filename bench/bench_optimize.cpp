@@ -120,6 +120,7 @@ std::map<std::string, double> coarsest_targets(const std::string& path) {
 
 struct Row {
   std::string name, walls;
+  double target = 0;
   bool ran = false;
   std::string failed;
   int hexes = 0;
@@ -182,21 +183,23 @@ Row run_file(const std::string& rel, double n, bool traced, const Config& c) {
 
 void print_rows(const std::vector<Row>& rows, const std::string& title) {
   std::printf("%s\n\n", title.c_str());
-  std::printf("%-30s %6s %6s | %9s | %15s | %15s | %6s | %13s | %15s | %5s | %7s %7s %6s | %s\n",
-              "file", "walls", "hexes", "nonpos", "min SJ", "mean SJ", "cert", "hex/tet vol",
-              "Hausdorff rel", "chk", "pipe", "stage", "share", "unfixed");
+  std::printf(
+      "%-30s %6s %8s %6s | %9s | %15s | %15s | %6s | %13s | %15s | %5s | %7s %7s %6s | %s\n",
+      "file", "walls", "N", "hexes", "nonpos", "min SJ", "mean SJ", "cert", "hex/tet vol",
+      "Hausdorff rel", "chk", "pipe", "stage", "share", "unfixed");
   for (const Row& r : rows) {
     if (!r.ran) {
-      std::printf("%-30s %6s %6s | %s\n", r.name.c_str(), r.walls.c_str(), "-", r.failed.c_str());
+      std::printf("%-30s %6s %8.3g %6s | %s\n", r.name.c_str(), r.walls.c_str(), r.target, "-",
+                  r.failed.c_str());
       continue;
     }
     std::string reasons;
     for (const auto& [k, v] : r.reasons)
       reasons += (reasons.empty() ? "" : ",") + k + ":" + std::to_string(v);
     std::printf(
-        "%-30s %6s %6d | %4d->%-3d | %6.3f->%6.3f | %6.4f->%6.4f | %6d | %6.4f->%6.4f | "
+        "%-30s %6s %8.3g %6d | %4d->%-3d | %6.3f->%6.3f | %6.4f->%6.4f | %6d | %6.4f->%6.4f | "
         "%7.5f->%7.5f | %5s | %7.2f %7.3f %5.1f%% | %s\n",
-        r.name.c_str(), r.walls.c_str(), r.hexes, r.before.quality.nonpositive,
+        r.name.c_str(), r.walls.c_str(), r.target, r.hexes, r.before.quality.nonpositive,
         r.after.quality.nonpositive, r.before.quality.min_sj, r.after.quality.min_sj,
         r.before.quality.mean_sj, r.after.quality.mean_sj, r.after.certified, r.before.volume_ratio,
         r.after.volume_ratio, r.before.hausdorff_relative, r.after.hausdorff_relative,
@@ -204,6 +207,8 @@ void print_rows(const std::vector<Row>& rows, const std::string& title) {
         100 * r.stage_cpu / (r.pipeline_cpu + r.stage_cpu), reasons.c_str());
   }
   int ran = 0, pos_before = 0, pos_after = 0, mean_drop = 0, vol_bad = 0, checks = 0;
+  int vol_lower = 0, hd_higher = 0;
+  std::string vol_lower_files;
   std::vector<double> shares;
   for (const Row& r : rows) {
     if (!r.ran) continue;
@@ -212,6 +217,11 @@ void print_rows(const std::vector<Row>& rows, const std::string& title) {
     pos_after += r.after.quality.nonpositive == 0;
     mean_drop += r.after.quality.mean_sj < r.before.quality.mean_sj - 0.01;
     vol_bad += std::fabs(r.after.volume_ratio - 1) > 0.01;
+    if (r.after.volume_ratio < r.before.volume_ratio - 1e-4) {
+      ++vol_lower;
+      vol_lower_files += " " + r.name;
+    }
+    hd_higher += r.after.hausdorff_relative > 1.01 * r.before.hausdorff_relative + 1e-12;
     checks += r.checks_pass;
     shares.push_back(r.stage_cpu / (r.pipeline_cpu + r.stage_cpu));
   }
@@ -326,9 +336,18 @@ int main(int argc, char** argv) {
     }
     for (bool traced : {false, true}) {
       if ((traced && c.walls == "stored") || (!traced && c.walls == "traced")) continue;
-      rows.push_back(run_file(rel, n, traced, c));
+      // RESULTS-pipeline.md predates the change of the map's energy target (commit 228874e):
+      // where its coarsest N no longer gives a valid map, step up by 15 % (at most 6 times).
+      double used = n;
+      Row row = run_file(rel, used, traced, c);
+      for (int k = 0; c.coarsest && !row.ran && k < 6; ++k) {
+        used *= 1.15;
+        row = run_file(rel, used, traced, c);
+      }
+      row.target = used;
+      rows.push_back(row);
       all.push_back(row_json(rows.back()));
-      all.back()["target"] = n;
+      all.back()["target"] = used;
       std::fprintf(stderr, "%s %s done\n", rows.back().name.c_str(), rows.back().walls.c_str());
     }
   }

@@ -173,17 +173,19 @@ void snap_vertices(Workspace& ws, const std::vector<int>& verts, const HexMesh& 
   }
 }
 
-UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
-                              bool improve_after_untangled) {
-  const HexMesh start = ws.mesh;
-  const std::vector<std::int8_t> floor = ws.status;
+namespace {
+
+/// One linearization: the affine map x = c + L y at the current positions (y = 0; tangent frames
+/// at the current footpoints), the simplices of `hexes`, one untangle() call, and the new
+/// positions (boundary vertices still in their tangent planes). Returns the moved vertices.
+std::vector<int> linearized_untangle(Workspace& ws, const std::vector<int>& free,
+                                     const std::vector<int>& hexes, const RoundBudget& budget,
+                                     UntangleReport& rep) {
   const int nv = ws.mesh.n_vertices();
-  // Unknowns and the affine map x = c + L y (y = 0 is the current position).
   AffineMap map;
   map.constant.resize(3 * static_cast<std::size_t>(nv));
   for (int v = 0; v < nv; ++v)
     for (int k = 0; k < 3; ++k) map.constant[3 * v + k] = ws.mesh.vertices[v][k];
-  std::vector<char> is_free(nv, 0);
   std::vector<int> first(nv, -1), count(nv, 0);
   std::vector<std::array<Vec3d, 3>> frame(nv);
   int n = 0;
@@ -191,7 +193,6 @@ UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
     Vec3d t[3];
     const int d = tangent_frame(ws, v, ws.mesh.vertices[v], t);
     if (d == 0) continue;
-    is_free[v] = 1;
     first[v] = n;
     count[v] = d;
     for (int i = 0; i < d; ++i) frame[v][i] = t[i];
@@ -211,7 +212,6 @@ UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
     }
   map.row_begin[3 * static_cast<std::size_t>(nv)] = map.col.size();
   // Simplices: the corner tets of every hex touching a free vertex, or its 58 tets.
-  const std::vector<int> hexes = hexes_touching(ws, free);
   SimplexSet set;
   for (int h : hexes) {
     const Hex x = hex_corners(ws.mesh, h);
@@ -226,28 +226,57 @@ UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
   }
   std::vector<double> y(n, 0.0);
   UntangleOptions uo;
-  uo.improve_after_untangled = improve_after_untangled;
-  // Local rounds are retried with more freedom by the caller: give up early when stalled.
-  uo.stall_rounds = improve_after_untangled ? 20 : 5;
-  uo.max_outer = improve_after_untangled ? 200 : 60;
+  uo.improve_after_untangled = budget.improve;
+  uo.stall_rounds = budget.stall_rounds;
+  uo.max_outer = budget.max_outer;
   uo.time_limit_seconds = std::max(1.0, std::min(60.0, ws.time_left()));
   uo.logger = ws.options.logger;
-  const UntangleReport rep = untangle(set, map, y, uo);
+  rep = untangle(set, map, y, uo);
   ++ws.report.untangle_calls;
   ws.report.newton_iterations += rep.newton_iterations;
   ws.report.eps_schedule.insert(ws.report.eps_schedule.end(), rep.eps_schedule.begin(),
                                 rep.eps_schedule.end());
-  // Apply, snap, restore what lost status.
   std::vector<int> moved;
   for (int v : free) {
-    if (!is_free[v]) continue;
-    Vec3d p = start.vertices[v];
+    if (count[v] == 0) continue;
+    Vec3d p = ws.mesh.vertices[v];
     for (int i = 0; i < count[v]; ++i) p += y[first[v] + i] * frame[v][i];
     if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;
     ws.mesh.vertices[v] = p;
     moved.push_back(v);
   }
-  snap_vertices(ws, moved, start);
+  return moved;
+}
+
+}  // namespace
+
+UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
+                              const RoundBudget& budget) {
+  const HexMesh start = ws.mesh;
+  const std::vector<std::int8_t> floor = ws.status;
+  const std::vector<int> hexes = hexes_touching(ws, free);
+  // The tangent planes are a linearization: on a curved surface the projection back onto it can
+  // fold what the untangler unfolded. Re-linearize at the projected positions and untangle again
+  // (a few times, while some hex is not corner-positive); the last projection is flip-free
+  // (snap_vertices) and the revert closure restores whatever ended below its status.
+  constexpr int kLinearizations = 4;
+  UntangleReport rep;
+  for (int it = 0; it < kLinearizations; ++it) {
+    const HexMesh before = ws.mesh;
+    const std::vector<int> moved = linearized_untangle(ws, free, hexes, budget, rep);
+    if (it + 1 == kLinearizations) {
+      snap_vertices(ws, moved, before);
+      break;
+    }
+    for (int v : moved)
+      if (ws.cls[v].kind == VertexKind::Surface || ws.cls[v].kind == VertexKind::Feature)
+        ws.mesh.vertices[v] = project(ws.proj, ws.cls[v], ws.mesh.vertices[v]).point;
+    bool all_positive = true;
+    for (int h : hexes) all_positive = all_positive && corners_positive_at(ws.mesh, h);
+    // Done when the projected mesh is positive; if the untangler itself could not untangle,
+    // another linearization will not help either.
+    if (all_positive || !rep.untangled) break;
+  }
   revert_closure(ws, start, floor, hexes);
   return rep;
 }

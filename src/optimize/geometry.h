@@ -37,12 +37,20 @@ std::vector<int> free_vertices_around(const Workspace& ws, const std::vector<int
 /// Hexes with at least one vertex in `free`.
 std::vector<int> hexes_touching(const Workspace& ws, const std::vector<int>& free);
 
+/// How hard one round tries: keep improving once untangled (smoothing), eps-continuation rounds,
+/// rounds without progress before giving up.
+struct RoundBudget {
+  bool improve = false;
+  int max_outer = 60;
+  int stall_rounds = 10;
+};
+
 /// One untangle/smooth round over the free vertices: builds the affine map and simplex set,
 /// calls untangle(), snaps the moved boundary vertices back (flip-free) and restores vertices
 /// until no hex's status is below its status at the start of the round. Returns the untangler's
 /// report; ws.mesh and ws.status are updated.
 UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
-                              bool improve_after_untangled);
+                              const RoundBudget& budget);
 
 /// Restores vertices of `cur` from `prev` until every hex in `hexes` (and every hex touching a
 /// restored vertex) has status >= floor[h]. Returns the number of restored vertices.

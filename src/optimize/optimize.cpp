@@ -36,7 +36,8 @@ GeometryStats measure(const HexMesh& m, const HexTopology& topo, const SurfacePr
     const Hex x = hex_corners(m, h);
     const HexCertificate c = certify_hex(x, o.certificate_depth);
     if (status)
-      (*status)[h] = std::string(c.method) == "corner" ? 0 : (c.status == HexValidity::Valid ? 2 : 1);
+      (*status)[h] =
+          std::string(c.method) == "corner" ? 0 : (c.status == HexValidity::Valid ? 2 : 1);
     g.corner_negative += std::string(c.method) == "corner";
     g.certified += c.status == HexValidity::Valid;
     g.invalid += c.status == HexValidity::Invalid;
@@ -54,10 +55,10 @@ GeometryStats measure(const HexMesh& m, const HexTopology& topo, const SurfacePr
     const auto hd = extract_detail::hausdorff_quads(boundary_quads(m, topo), proj.boundary_tree(),
                                                     proj.boundary_triangles(), o.hausdorff_accuracy,
                                                     o.hausdorff_floor * diag);
-    o.logger.verbose("optimize: Hausdorff " + std::to_string(hd.lower) + " <= " +
-                     std::to_string(hd.upper) + " after " + std::to_string(hd.evaluations) +
-                     " distance queries on " + std::to_string(topo.boundary_quads.size()) +
-                     " quads");
+    o.logger.verbose("optimize: Hausdorff " + std::to_string(hd.lower) +
+                     " <= " + std::to_string(hd.upper) + " after " +
+                     std::to_string(hd.evaluations) + " distance queries on " +
+                     std::to_string(topo.boundary_quads.size()) + " quads");
     g.hausdorff = hd.lower;
     g.hausdorff_upper = hd.upper;
     g.hausdorff_relative = diag > 0 ? hd.lower / diag : 0;
@@ -155,7 +156,13 @@ void untangle_rounds(Workspace& ws, int goal) {
     int now = prev;
     std::string stop = "no free vertex";
     if (!free.empty()) {
-      stop = optimize_round(ws, free, false).stop_reason;
+      const int refused = ws.report.snaps_refused, reverted = ws.report.reverted_vertices;
+      // Interior-only rounds are a cheap first try: a short budget.
+      const UntangleReport ur = optimize_round(
+          ws, free, with_boundary ? RoundBudget{false, 60, 10} : RoundBudget{false, 15, 5});
+      stop = ur.stop_reason + " (" + std::to_string(ur.forced_inverted) + " fixed inverted tets; " +
+             std::to_string(ws.report.snaps_refused - refused) + " snaps refused, " +
+             std::to_string(ws.report.reverted_vertices - reverted) + " vertices restored)";
       ++ws.report.rounds;
       now = count_bad();
     }
@@ -243,8 +250,9 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
   rep.before = measure(mesh, topo, proj, cls, o, &status);
   phase_time(rep, "measure_before", sw);
 
-  Workspace ws{mesh, topo, proj, cls, o, rep, std::move(status),
-               std::vector<char>(mesh.n_hexes(), 0), Stopwatch()};
+  Workspace ws{
+      mesh,       topo, proj, cls, o, rep, std::move(status), std::vector<char>(mesh.n_hexes(), 0),
+      Stopwatch()};
   const std::vector<std::int8_t> status0 = ws.status;
 
   // Snap constrained vertices that are not on their entity (meshes of other tools; extracted
@@ -278,7 +286,7 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
     std::vector<int> free;
     for (int v = 0; v < mesh.n_vertices(); ++v)
       if (ws.movable(v)) free.push_back(v);
-    optimize_round(ws, free, true);
+    optimize_round(ws, free, RoundBudget{true, 200, 20});
     const QualityStats q1 = hex_quality(ws.mesh);
     if (q1.mean_sj < q0.mean_sj || q1.min_sj < q0.min_sj || q1.nonpositive > q0.nonpositive) {
       ws.mesh = pre;  // smoothing made some number worse: keep the untangled mesh
