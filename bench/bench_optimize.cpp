@@ -11,7 +11,7 @@
 //     check_hex_mesh of its result, as run_pipeline runs it), stage share.
 //   bench_optimize --coarsest [--targets bench/RESULTS-pipeline.md] [...]
 //     The same at the coarsest valid target N of each file, read from the "ours" N column of
-//     section 2 of RESULTS-pipeline.md.
+//     section 2 of RESULTS-pipeline.md; --scale F multiplies it (the paper's 1.5x and 2x).
 //   bench_optimize --scaling [--files S] [--sizes 1000,10000,100000]
 //     Stage cost against hex count on one model's meshes at growing N.
 //
@@ -73,6 +73,7 @@ std::string trim(std::string s) {
 
 struct Config {
   double hexes = 1000;
+  double scale = 1;  // --coarsest: multiplies the coarsest N (paper Sec. 7.1: 1.5x, 2x)
   std::string walls = "stored";
   std::vector<std::string> files;
   std::string json, targets = "bench/RESULTS-pipeline.md";
@@ -227,9 +228,11 @@ void print_rows(const std::vector<Row>& rows, const std::string& title) {
   }
   std::printf(
       "\nruns: %zu, meshes: %d; all hexes positive: before %d, after %d; mean SJ lower by "
-      "> 0.01: %d; |hex/tet volume - 1| > 1%%: %d; structural checks pass: %d; median "
-      "stage share of CPU time %.1f%%\n\n",
-      rows.size(), ran, pos_before, pos_after, mean_drop, vol_bad, checks, 100 * median(shares));
+      "> 0.01: %d; |hex/tet volume - 1| > 1%%: %d; hex/tet volume lower after: %d%s; "
+      "Hausdorff higher after (> 1%%): %d; structural checks pass: %d; median stage share of "
+      "CPU time %.1f%%\n\n",
+      rows.size(), ran, pos_before, pos_after, mean_drop, vol_bad, vol_lower,
+      vol_lower_files.c_str(), hd_higher, checks, 100 * median(shares));
 }
 
 Json row_json(const Row& r) {
@@ -301,6 +304,8 @@ int main(int argc, char** argv) {
       c.json = next();
     else if (a == "--coarsest")
       c.coarsest = true;
+    else if (a == "--scale")
+      c.scale = std::atof(next().c_str());
     else if (a == "--targets")
       c.targets = next();
     else if (a == "--scaling")
@@ -332,7 +337,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s: no coarsest target in %s\n", rel.c_str(), c.targets.c_str());
         continue;
       }
-      n = it->second;
+      n = c.scale * it->second;
     }
     for (bool traced : {false, true}) {
       if ((traced && c.walls == "stored") || (!traced && c.walls == "traced")) continue;
@@ -353,8 +358,10 @@ int main(int argc, char** argv) {
   }
   char title[256];
   std::snprintf(title, sizeof title, "hex geometry stage at %s, walls %s",
-                c.coarsest ? "the coarsest valid N (RESULTS-pipeline.md section 2)"
-                           : ("N = " + std::to_string(static_cast<int>(c.hexes))).c_str(),
+                c.coarsest ? (std::to_string(c.scale).substr(0, 4) +
+                              " x the coarsest valid N (RESULTS-pipeline.md section 2)")
+                                 .c_str()
+                           : ("N = " + std::to_string(c.hexes)).c_str(),
                 c.walls.c_str());
   print_rows(rows, title);
   if (!c.json.empty()) std::ofstream(c.json) << all.dump(1) << "\n";
