@@ -325,6 +325,80 @@ bool keeps_status(Workspace& ws, int v) {
   return true;
 }
 
+/// Chord proxy of boundary quad q: the largest distance to the input boundary over the nodes of
+/// a 4 x 4 subdivision of its bilinear patch (the corners lie on the surface). Denser than
+/// chord_at: it decides whether a move may raise the Hausdorff distance.
+double quad_chord(const Workspace& ws, const HexMesh& m, int q) {
+  const auto& c = ws.topo.boundary_quads[q];
+  const Vec3d &a = m.vertices[c[0]], &b = m.vertices[c[1]];
+  const Vec3d &d = m.vertices[c[2]], &e = m.vertices[c[3]];
+  double worst = 0;
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j) {
+      if ((i == 0 || i == 4) && (j == 0 || j == 4)) continue;
+      const double s = 0.25 * i, t = 0.25 * j;
+      const Vec3d p = ((1 - s) * (1 - t)) * a + (s * (1 - t)) * b + (s * t) * d + ((1 - s) * t) * e;
+      worst = std::max(worst, ws.proj.on_boundary(p).distance2);
+    }
+  return std::sqrt(worst);
+}
+
+/// What a boundary move may cost: the stage must not make the Hausdorff distance or the volume
+/// error worse (issue 14). A quad's chord proxy may rise only up to max(its input value, half the
+/// input's largest): the largest input chord is the Hausdorff distance up to the sampling gap, and
+/// for a smooth surface the gap of a 4 x 4 sampling is a small fraction (about 1/16) of the
+/// chord, so quads kept below half of it stay below the input's Hausdorff distance. The volume
+/// error |V - V_tet| may not exceed max(its input value, its current value).
+class BoundaryGuard {
+ public:
+  BoundaryGuard(Workspace& ws, const HexMesh& input) : ws_(ws), quads_at_(quads_at_vertices(ws)) {
+    const int nq = static_cast<int>(ws.topo.boundary_quads.size());
+    allowed_.resize(nq);
+    double largest = 0;
+    for (int q = 0; q < nq; ++q)
+      largest = std::max(largest, allowed_[q] = quad_chord(ws, input, q));
+    for (double& a : allowed_) a = std::max(a, 0.5 * largest);
+    target_ = ws.proj.reference().volume;
+    volume_ = total_volume(ws.mesh);
+    volume_error_ =
+        std::max(std::fabs(total_volume(input) - target_), std::fabs(volume_ - target_));
+  }
+  bool guarded(int v) const { return !quads_at_[v].empty(); }
+  /// Before moving v: the chords and hex volumes at the current position.
+  void begin(int v) {
+    chord0_.clear();
+    for (int q : quads_at_[v]) chord0_.push_back(quad_chord(ws_, ws_.mesh, q));
+    vol0_ = local_volume(v);
+  }
+  /// After moving v (ws.mesh holds the candidate): true if the move stays within the budget.
+  bool accepts(int v) const {
+    if (std::fabs(volume_ + local_volume(v) - vol0_ - target_) > volume_error_) return false;
+    for (std::size_t i = 0; i < chord0_.size(); ++i) {
+      const int q = quads_at_[v][i];
+      if (quad_chord(ws_, ws_.mesh, q) > std::max(allowed_[q], chord0_[i])) return false;
+    }
+    return true;
+  }
+  void commit(int v) { volume_ += local_volume(v) - vol0_; }
+
+ private:
+  static double total_volume(const HexMesh& m) {
+    double s = 0;
+    for (int h = 0; h < m.n_hexes(); ++h) s += hex_volume(hex_corners(m, h));
+    return s;
+  }
+  double local_volume(int v) const {
+    double s = 0;
+    for (auto [it, end] = ws_.topo.hexes_of(v); it != end; ++it)
+      s += hex_volume(hex_corners(ws_.mesh, *it));
+    return s;
+  }
+  Workspace& ws_;
+  std::vector<std::vector<int>> quads_at_;
+  std::vector<double> allowed_, chord0_;
+  double target_ = 0, volume_ = 0, volume_error_ = 0, vol0_ = 0;
+};
+
 }  // namespace
 
 int pull_back(Workspace& ws, const HexMesh& original) {
@@ -363,13 +437,10 @@ int pull_back(Workspace& ws, const HexMesh& original) {
   return accepted;
 }
 
-int improve_minimum(Workspace& ws, int passes) {
+int improve_minimum(Workspace& ws, const HexMesh& input, int passes) {
   const int nh = ws.mesh.n_hexes();
   int accepted = 0;
-  // Chord guard: a boundary vertex may move only if the chord distance of its quads does not
-  // grow (the stage must not make the Hausdorff distance or the volume worse).
-  const auto quads_at = quads_at_vertices(ws);
-  auto chord = [&](int v) { return chord_at(ws, quads_at[v]); };
+  BoundaryGuard guard(ws, input);
   const double beta = 30;  // soft-min sharpness on corner SJ values in [-1, 1]
   auto local = [&](int v, double* softmin) {
     double m = 2, s = 0;
@@ -408,8 +479,8 @@ int improve_minimum(Workspace& ws, int passes) {
         if (!(len > 0) || len > 1e299) continue;
         double f0;
         const double m0 = local(v, &f0);
-        const bool guard_chord = !quads_at[v].empty();
-        const double chord0 = guard_chord ? chord(v) : 0;
+        const bool guarded = guard.guarded(v);
+        if (guarded) guard.begin(v);
         // Central differences of the soft minimum in the reduced coordinates.
         double g[3] = {0, 0, 0}, gn = 0;
         const double step = 1e-4 * len;
@@ -434,7 +505,7 @@ int improve_minimum(Workspace& ws, int passes) {
           for (int a = 0; a < d; ++a) p += (s * g[a] / gn) * t[a];
           ws.mesh.vertices[v] = project(ws.proj, ws.cls[v], p).point;
           if (!(local(v, nullptr) > m0)) continue;
-          if (guard_chord && chord(v) > chord0) continue;
+          if (guarded && !guard.accepts(v)) continue;
           ok = true;
           int j = 0;
           for (auto [it, end] = ws.topo.hexes_of(v); it != end && ok; ++it, ++j)
@@ -445,8 +516,8 @@ int improve_minimum(Workspace& ws, int passes) {
           ws.mesh.vertices[v] = x0;
           continue;
         }
-        int j = 0;
-        for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it, ++j)
+        if (guarded) guard.commit(v);
+        for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
           ws.status[*it] = hex_status_of(hex_corners(ws.mesh, *it), ws.options.certificate_depth);
         ++pass_accepted;
       }

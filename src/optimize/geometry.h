@@ -64,8 +64,10 @@ void snap_vertices(Workspace& ws, const std::vector<int>& verts, const HexMesh& 
 
 /// Local pass raising the minimum scaled Jacobian: for the worst hexes, moves each of their
 /// vertices along the gradient of a soft minimum of the corner scaled Jacobians of its hexes,
-/// accepting a move only if that local minimum rises and no hex loses its status.
-int improve_minimum(Workspace& ws, int passes);
+/// accepting a move only if that local minimum rises, no hex loses its status and, for a
+/// boundary vertex, neither the chord of its quads (against `input`) nor the volume error grows
+/// past its budget (BoundaryGuard in geometry.cpp).
+int improve_minimum(Workspace& ws, const HexMesh& input, int passes);
 
 /// Moves boundary vertices back towards their `original` positions (on the surface) where that
 /// lowers their chord distance, keeps every hex's status and keeps the hexes at the vertex above

@@ -297,7 +297,7 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
   phase_time(rep, "smooth", sw);
   pull_back(ws, mesh);
   phase_time(rep, "pull_back", sw);
-  if (o.improve_min) improve_minimum(ws, o.min_passes);
+  if (o.improve_min) improve_minimum(ws, mesh, o.min_passes);
   phase_time(rep, "improve_min", sw);
 
   verify(ws, mesh, status0, tol);
