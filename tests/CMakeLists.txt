@@ -46,5 +46,5 @@ hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/te
 hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
   pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)
 hexquant_add_test(optimize SOURCES optimize/test_validity.cpp optimize/test_optimize.cpp
-  optimize/fixtures.cpp
-  DEPS hexquant::optimize hexquant::generate)
+  optimize/fixtures.cpp optimize/test_optimize_data.cpp
+  DEPS hexquant::optimize hexquant::generate hexquant::pipeline)

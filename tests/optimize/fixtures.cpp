@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include <gtest/gtest.h>
+
 namespace hexquant::test {
 
 int grid_vertex(int nx, int ny, int i, int j, int k) {
@@ -102,6 +104,36 @@ std::vector<int> boundary_vertices(const HexMesh& m) {
   for (int v = 0; v < m.n_vertices(); ++v)
     if (b[v]) out.push_back(v);
   return out;
+}
+
+// See fixtures.h.
+void expect_invariants(const HexMesh& in, const OptimizeResult& r, const SurfaceReference& ref) {
+  ASSERT_EQ(r.mesh.hexes, in.hexes);
+  const auto pos_in = positive_hexes(in), pos_out = positive_hexes(r.mesh);
+  const auto cert_in = certified_hexes(in), cert_out = certified_hexes(r.mesh);
+  for (int h = 0; h < in.n_hexes(); ++h) {
+    if (pos_in[h]) {
+      EXPECT_TRUE(pos_out[h]) << "hex " << h << " was positive and is not";
+    }
+    if (cert_in[h]) {
+      EXPECT_TRUE(cert_out[h]) << "hex " << h << " was certified and is not";
+    }
+  }
+  const auto bnd = boundary_vertices(in);
+  const double diag = ref.diagonal();
+  EXPECT_LE(max_distance_to_triangles(r.mesh, bnd, ref), 1e-9 * diag);
+  // Vertices on a curve in the input stay on curves; corners do not move.
+  for (int v : bnd) {
+    const double d_in = distance_to_curves(in.vertices[v], ref);
+    if (d_in <= 1e-12 * diag) {
+      EXPECT_LE(distance_to_curves(r.mesh.vertices[v], ref), 1e-9 * diag);
+    }
+    for (int c : ref.corners) {
+      if (in.vertices[v] == ref.points[c]) {
+        EXPECT_TRUE(r.mesh.vertices[v] == in.vertices[v]);
+      }
+    }
+  }
 }
 
 }  // namespace hexquant::test

@@ -29,4 +29,10 @@ double distance_to_curves(const Vec3d& p, const SurfaceReference& ref);
 /// Hex-mesh boundary vertices (in a quad with one hex), brute force over faces.
 std::vector<int> boundary_vertices(const HexMesh& m);
 
+/// The invariants every optimize_hex_mesh result must satisfy against its input (gtest
+/// expectations): same connectivity, no positive (certified) hex of `in` stops being positive
+/// (certified), boundary vertices within 1e-9 x the bbox diagonal of the reference triangles,
+/// vertices on curves stay on curves, corners do not move.
+void expect_invariants(const HexMesh& in, const OptimizeResult& r, const SurfaceReference& ref);
+
 }  // namespace hexquant::test

@@ -10,38 +10,9 @@
 namespace hexquant {
 namespace {
 
+using test::expect_invariants;
 using test::grid_mesh;
 using test::grid_vertex;
-
-/// The invariants every optimize_hex_mesh result must satisfy against its input.
-void expect_invariants(const HexMesh& in, const OptimizeResult& r, const SurfaceReference& ref) {
-  ASSERT_EQ(r.mesh.hexes, in.hexes);
-  const auto pos_in = test::positive_hexes(in), pos_out = test::positive_hexes(r.mesh);
-  const auto cert_in = test::certified_hexes(in), cert_out = test::certified_hexes(r.mesh);
-  for (int h = 0; h < in.n_hexes(); ++h) {
-    if (pos_in[h]) {
-      EXPECT_TRUE(pos_out[h]) << "hex " << h << " was positive and is not";
-    }
-    if (cert_in[h]) {
-      EXPECT_TRUE(cert_out[h]) << "hex " << h << " was certified and is not";
-    }
-  }
-  const auto bnd = test::boundary_vertices(in);
-  const double diag = ref.diagonal();
-  EXPECT_LE(test::max_distance_to_triangles(r.mesh, bnd, ref), 1e-9 * diag);
-  // Vertices on a curve in the input stay on curves; corners do not move.
-  for (int v : bnd) {
-    const double d_in = test::distance_to_curves(in.vertices[v], ref);
-    if (d_in <= 1e-12 * diag) {
-      EXPECT_LE(test::distance_to_curves(r.mesh.vertices[v], ref), 1e-9 * diag);
-    }
-    for (int c : ref.corners) {
-      if (in.vertices[v] == ref.points[c]) {
-        EXPECT_TRUE(r.mesh.vertices[v] == in.vertices[v]);
-      }
-    }
-  }
-}
 
 int count_positive(const HexMesh& m) {
   int n = 0;

@@ -30,6 +30,11 @@ TEST_P(PipelineOnSample, ValidHexMeshAtThousandHexes) {
   EXPECT_EQ(r->mesh->n_hexes(), r->quantization->hexes);
   EXPECT_TRUE(r->mesh_report->valid_mesh);
   for (const auto& c : r->mesh_report->checks) EXPECT_TRUE(c.pass) << c.name << ": " << c.detail;
+  // The geometry stage (on by default, issue 14): every hex positive, the mean scaled Jacobian
+  // not lower than the extracted mesh's by more than 0.01.
+  ASSERT_TRUE(r->optimize_report && r->extracted_report);
+  EXPECT_EQ(r->mesh_report->quality.nonpositive, 0);
+  EXPECT_GE(r->mesh_report->quality.mean_sj, r->extracted_report->quality.mean_sj - 0.01);
   // A coarse target, not an exact one: the quantization rounds the arc lengths.
   EXPECT_GT(r->mesh->n_hexes(), 500);
   EXPECT_LT(r->mesh->n_hexes(), 2000);
