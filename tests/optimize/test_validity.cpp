@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/predicates.h"
+#include "extract/distance.h"
 #include "optimize/optimize.h"
 
 namespace hexquant {
@@ -221,6 +222,49 @@ TEST(HexValidity, FuzzCertificates) {
   EXPECT_GT(corner_valid_inside_invalid, 0);  // the corner test is not sufficient
   EXPECT_LT(by58, valid);                     // the 58-test is conservative
   EXPECT_LT(undecided, 20);
+}
+
+// The one-sided Hausdorff distance the stage reports (extract_detail::hausdorff_quads): the
+// realized value is attained (at most the densest sampling's maximum can exceed it by the
+// stated gap) and the proven upper bound is never below a dense sampling, on random bilinear
+// quads over a curved triangulated surface (z = 0.3 sin x cos y on a 12 x 12 grid).
+TEST(Hausdorff, BoundsBracketDenseSampling) {
+  std::vector<std::array<Vec3d, 3>> tris;
+  auto f = [](double x, double y) { return Vec3d{x, y, 0.3 * std::sin(3 * x) * std::cos(2 * y)}; };
+  const int n = 12;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x0 = double(i) / n, x1 = double(i + 1) / n, y0 = double(j) / n,
+                   y1 = double(j + 1) / n;
+      tris.push_back({f(x0, y0), f(x1, y0), f(x1, y1)});
+      tris.push_back({f(x0, y0), f(x1, y1), f(x0, y1)});
+    }
+  const extract_detail::TriangleTree tree(tris);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.1, 0.9), z(-0.2, 0.2);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<std::array<Vec3d, 4>> quads;
+    for (int k = 0; k < 3; ++k) {
+      const double x = u(rng), y = u(rng), h = 0.1;
+      quads.push_back({f(x, y) + Vec3d{0, 0, z(rng)}, f(x + h, y) + Vec3d{0, 0, z(rng)},
+                       f(x + h, y + h) + Vec3d{0, 0, z(rng)}, f(x, y + h) + Vec3d{0, 0, z(rng)}});
+    }
+    const auto hd = extract_detail::hausdorff_quads(quads, tree, tris, 0.01, 1e-6);
+    ASSERT_TRUE(hd.converged);
+    double sampled = 0;
+    for (const auto& q : quads)
+      for (int i = 0; i <= 64; ++i)
+        for (int j = 0; j <= 64; ++j) {
+          const double s = i / 64.0, t = j / 64.0;
+          const Vec3d p = ((1 - s) * (1 - t)) * q[0] + (s * (1 - t)) * q[1] + (s * t) * q[2] +
+                          ((1 - s) * t) * q[3];
+          sampled = std::max(sampled, std::sqrt(tree.closest(p).distance2));
+        }
+    EXPECT_LE(sampled, hd.upper * (1 + 1e-12)) << trial;
+    EXPECT_LE(hd.lower, hd.upper) << trial;
+    EXPECT_LE(hd.upper - hd.lower, std::max(0.01 * hd.lower, 1e-6) * (1 + 1e-9)) << trial;
+    EXPECT_GE(hd.lower, sampled - (hd.upper - hd.lower) - 1e-12) << trial;
+  }
 }
 
 }  // namespace
