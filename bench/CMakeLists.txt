@@ -47,6 +47,11 @@ target_link_libraries(bench_requantize PRIVATE hexquant::pipeline nlohmann_json:
   hexquant_flags)
 target_compile_definitions(bench_requantize PRIVATE
   HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# bench_optimize: the hex geometry stage on the pipeline's meshes (N = 1000, coarsest, scaling).
+add_executable(bench_optimize bench_optimize.cpp)
+target_link_libraries(bench_optimize PRIVATE hexquant::pipeline hexquant::optimize
+  nlohmann_json::nlohmann_json hexquant_flags)
+target_compile_definitions(bench_optimize PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # bench_scale: every stage's growth over refine levels and hex counts (issue 17).
 add_executable(bench_scale bench_scale.cpp)
 target_link_libraries(bench_scale PRIVATE hexquant::pipeline hexquant::generate TBB::tbb hexquant_flags)

@@ -35,9 +35,12 @@ hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart
 hexquant_add_stage(render SOURCES render/render.cpp render/canvas.cpp render/camera.cpp
   render/font.cpp render/overlay.cpp render/png.cpp render/hex_scene.cpp render/complex_scene.cpp
   render/tet_scene.cpp DEPS hexquant::mc hexquant::extract PkgConfig::PNG)
+hexquant_add_stage(optimize SOURCES optimize/hex_validity.cpp optimize/topology.cpp
+  optimize/surface.cpp optimize/geometry.cpp optimize/optimize.cpp
+  DEPS hexquant::extract hexquant::untangle Eigen3::Eigen TBB::tbb)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp pipeline/requantize.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
-  hexquant::extract hexquant::hexmesh)
+  hexquant::extract hexquant::hexmesh hexquant::optimize)
 
 
 # The command-line interface: one cmd_<name>.cpp per command.
@@ -52,7 +55,9 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_igm.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_requantize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_render.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_optimize.cpp cli/optimize_report.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
-  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::hexmesh hexquant::render
+  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::hexmesh
+  hexquant::render hexquant::optimize
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -57,3 +57,6 @@ hexquant_add_test(hexmesh SOURCES hexmesh/test_hexmesh.cpp hexmesh/test_requanti
   DEPS hexquant::hexmesh hexquant::extract hexquant::generate)
 hexquant_add_test(render SOURCES render/test_render.cpp render/test_render_cli.cpp
   DEPS hexquant::render)
+hexquant_add_test(optimize SOURCES optimize/test_validity.cpp optimize/test_optimize.cpp
+  optimize/fixtures.cpp optimize/test_optimize_data.cpp
+  DEPS hexquant::optimize hexquant::generate hexquant::pipeline)

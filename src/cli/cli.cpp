@@ -25,6 +25,7 @@ int run(int argc, char** argv) {
   register_mesh(app, commands);
   register_requantize(app, commands);
   register_render(app, commands);
+  register_optimize(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -14,8 +14,8 @@ struct ExtractCliOptions {
   std::string input, output;
   bool force = false;
   bool require_positive = false;
-  int hausdorff_samples = 3;
   int density = 1;
+  double hausdorff_accuracy = 0.01;
   std::string method = "auto";
 };
 
@@ -55,7 +55,7 @@ int run_extract(const ExtractCliOptions& o) {
 
   const MapReference ref = map_reference(*pm, pa);
   CheckOptions co;
-  co.hausdorff_samples = o.hausdorff_samples;
+  co.hausdorff_accuracy = o.hausdorff_accuracy;
   const HexMeshReport rep = check_hex_mesh(ex->mesh, ref, co);
   stage["check"] = sw.seconds();
   log.info(std::string("checks: ") + (rep.valid_mesh ? "valid" : "INVALID") +
@@ -127,14 +127,16 @@ void register_extract(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"auto", "raster", "pieces"}));
   cmd->add_flag("--require-positive", o->require_positive,
                 "Also fail (exit 1) if a hex has a non-positive scaled Jacobian");
-  cmd->add_option("--hausdorff-samples", o->hausdorff_samples,
-                  "Samples per boundary-quad direction for the Hausdorff distance (default 3)")
-      ->check(CLI::Range(2, 64));
   cmd->add_option("--density", o->density,
                   "Sub-integer resolution (paper Sec. 7.2.1): K hexes per parametric unit along "
                   "every axis, K^3 per integer cell (the map is scaled by K, which keeps it an "
                   "integer-grid map; every check applies to the scaled map)")
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--hausdorff-accuracy", o->hausdorff_accuracy,
+                  "Relative accuracy of the one-sided Hausdorff distance: refined until its proven "
+                  "upper bound is within this fraction of the realized value (default 0.01; or "
+                  "within 1e-4 x the bbox diagonal)")
+      ->check(CLI::Range(1e-6, 1.0));
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_extract(*o); }});
 }

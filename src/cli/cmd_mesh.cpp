@@ -8,6 +8,7 @@
 #include "cli/common.h"
 #include "cli/extract_report.h"
 #include "cli/igm_report.h"
+#include "cli/optimize_report.h"
 #include "cli/render_png.h"
 #include "pipeline/pipeline.h"
 
@@ -22,8 +23,8 @@ struct MeshCliOptions {
   double coarsest_max = 20000;
   std::string range = "integer", quantizer = "qgp";
   bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
-  bool require_positive = false;
-  double time_limit = 300;
+  bool require_positive = false, no_optimize = false;
+  double time_limit = 300, hausdorff_accuracy = 0.01;
   PngCliOptions png;
 };
 
@@ -111,6 +112,9 @@ int run_mesh(const MeshCliOptions& o) {
   po.walls_from_input = o.walls_from_input;
   po.quantize_time_limit = o.time_limit;
   po.require_positive_jacobian = o.require_positive;
+  po.optimize = !o.no_optimize;
+  po.hex_check.hausdorff_accuracy = o.hausdorff_accuracy;
+  po.optimization.hausdorff_accuracy = o.hausdorff_accuracy;
   po.logger = log;
   Json coarsest = nullptr;
   auto r = o.coarsest ? run_coarsest(*pm, po, o.coarsest_max, log, coarsest)
@@ -215,6 +219,13 @@ int run_mesh(const MeshCliOptions& o) {
     for (const auto& [k, v] : method.items()) g[k] = v;
     j["igm"] = g;
   }
+  if (r->optimize_report) {
+    Json opt = optimize_report_json(*r->optimize_report);
+    opt["ran"] = true;
+    j["optimize"] = opt;
+  } else {
+    j["optimize"] = {{"ran", false}};
+  }
   j["written"] = written;
   if (!o.png.path.empty()) j["png"] = written ? Json(o.png.path) : Json(nullptr);
   Json stages = Json::object();
@@ -284,6 +295,12 @@ void register_mesh(CLI::App& app, Commands& commands) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--require-positive", o->require_positive,
                 "Count hexes with a negative scaled Jacobian as a failed check (default: warn)");
+  cmd->add_flag("--no-optimize", o->no_optimize,
+                "Keep the vertex positions the integer-grid map gives (no hex geometry stage: "
+                "hexes may be inverted)");
+  cmd->add_option("--hausdorff-accuracy", o->hausdorff_accuracy,
+                  "Relative accuracy of the reported Hausdorff distance (default 0.01)")
+      ->check(CLI::Range(1e-6, 1.0));
   cmd->add_option("--igm", o->igm_output, "Also write the integer-grid map (.hexex)");
   cmd->add_flag("--keep-invalid", o->keep_invalid,
                 "Write the hex mesh even if a check failed (exit code stays 1)");

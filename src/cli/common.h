@@ -75,5 +75,6 @@ void register_igm(CLI::App& app, Commands& commands);
 void register_mesh(CLI::App& app, Commands& commands);
 void register_requantize(CLI::App& app, Commands& commands);
 void register_render(CLI::App& app, Commands& commands);
+void register_optimize(CLI::App& app, Commands& commands);
 
 }  // namespace hexquant::cli

@@ -34,7 +34,10 @@ bool expect_same_report(const HexMesh& m, const MapReference& ref, const std::st
   EXPECT_EQ(a.edges, b.edges) << what;
   EXPECT_EQ(a.singular_edges, b.singular_edges) << what;
   EXPECT_NEAR(a.hex_volume, b.hex_volume, 1e-9 * std::abs(b.hex_volume)) << what;
-  EXPECT_EQ(a.hausdorff, b.hausdorff) << what;
+  // Both realized values lie within their proven gaps below the true distance.
+  EXPECT_LE(std::abs(a.hausdorff - b.hausdorff),
+            std::max(a.hausdorff_upper - a.hausdorff, b.hausdorff_upper - b.hausdorff) + 1e-15)
+      << what;
   return b.valid_mesh;
 }
 
