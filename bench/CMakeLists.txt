@@ -36,3 +36,8 @@ add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE hexquant::pipeline nlohmann_json::nlohmann_json
   hexquant_flags)
 target_compile_definitions(bench_pipeline PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# bench_blockwise: blockwise vs global integer-grid map at s = 0 (dataset + stress corpus).
+add_executable(bench_blockwise bench_blockwise.cpp)
+target_link_libraries(bench_blockwise PRIVATE hexquant::blockwise hexquant::pipeline
+  hexquant::generate nlohmann_json::nlohmann_json hexquant_flags)
+target_compile_definitions(bench_blockwise PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

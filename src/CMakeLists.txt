@@ -25,6 +25,9 @@ hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
+hexquant_add_stage(blockwise SOURCES blockwise/blockwise.cpp blockwise/layout.cpp
+  blockwise/layout_check.cpp blockwise/layout_loop.cpp blockwise/cone.cpp blockwise/clip.cpp
+  blockwise/overlay.cpp blockwise/assemble.cpp DEPS hexquant::mc hexquant::igm)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
   hexquant::extract)

@@ -1,0 +1,359 @@
+// SPDX-License-Identifier: MIT
+// Blockwise vs global integer-grid map at maximal coarseness (s = 0, range Z>=0 by default): per
+// input (dataset files with stored and traced walls, and a generated stress corpus) the rate of
+// valid maps (exact Def. 3 checker) per method, the reason of every failure, stage times (CPU
+// seconds of this process; the machine is shared) and the output sizes.
+//   bench_blockwise [--dataset] [--corpus] [--walls stored|traced|both] [--only REGEX]
+//                   [--methods global,blockwise] [--scale S] [--range pos|nonneg]
+//                   [--barrier-iterations K] [--json FILE] [DATA_DIR]
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "blockwise/blockwise.h"
+#include "generate/generate.h"
+#include "igm/igm.h"
+#include "mc/mc.h"
+#include "quantize/quantize.h"
+#include "seamless/seamless.h"
+#include "trace/trace.h"
+
+using namespace hexquant;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+double cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+struct Options {
+  bool dataset = false, corpus = false;
+  bool stored = true, traced = true;
+  bool global = true, blockwise = true;
+  std::string only;
+  double scale = 0;
+  ArcRange range = ArcRange::NonNegative;
+  int barrier_iterations = 60;
+  std::string json_path;
+  std::string dir = HEXQUANT_DATA_DIR;
+};
+
+struct MethodRun {
+  bool ran = false, valid = false;
+  std::string reason;
+  double seconds = 0;
+  int tets = 0;
+  json extra;
+};
+
+struct Row {
+  std::string family, name, walls;
+  int tets_in = 0, blocks = 0, arcs = 0, zero_arcs = 0;
+  std::int64_t hexes = -1;
+  std::string skipped;  // why no method ran (complex / quantization)
+  double seconds_front = 0;
+  MethodRun global, blockwise;
+};
+
+std::string short_name(std::string n, std::size_t w = 30) {
+  if (n.size() <= w) return n;
+  return n.substr(0, 12) + ".." + n.substr(n.size() - (w - 14));
+}
+
+MethodRun run_global(const TracedComplex& c, const Quantization& q, const Options& o) {
+  MethodRun m;
+  m.ran = true;
+  const double c0 = cpu_seconds();
+  auto pcs = extract_path_constraints(c.mc, c.mesh, c.analysis, q);
+  if (!pcs) {
+    m.reason = "path constraints: " + pcs.error().message;
+    m.seconds = cpu_seconds() - c0;
+    return m;
+  }
+  IgmOptions io;
+  io.scale = scale_for_hex_count(static_cast<double>(q.hexes), c.analysis.parametric_volume);
+  io.injectivity.barrier_outer_iterations = o.barrier_iterations;
+  auto igm = compute_integer_grid_map(c.mesh, c.analysis, *pcs, io);
+  m.seconds = cpu_seconds() - c0;
+  if (!igm) {
+    m.reason = igm.error().message;
+    return m;
+  }
+  m.valid = igm->report.valid_igm && igm->report.hexes == q.hexes;
+  m.reason = igm->report.valid_igm ? (m.valid ? "" : "volume differs from the quantization")
+                                   : igm->report.check.reason;
+  m.tets = igm->map.mesh.n_tets();
+  m.extra = {{"inverted", igm->report.inverted_tets},
+             {"inverted_before", igm->report.inverted_tets_before}};
+  return m;
+}
+
+MethodRun run_blockwise(const TracedComplex& c, const Quantization& q) {
+  MethodRun m;
+  m.ran = true;
+  const double c0 = cpu_seconds();
+  auto b = compute_blockwise_igm(c.mesh, c.analysis, c.mc, q.length);
+  m.seconds = cpu_seconds() - c0;
+  if (!b) {
+    m.reason = b.error().message;
+    return m;
+  }
+  const IgmReport& ir = b->igm.report;
+  m.valid = ir.valid_igm && ir.hexes == q.hexes;
+  m.reason = ir.valid_igm ? (m.valid ? "" : "volume differs from the quantization") : ir.check.reason;
+  m.tets = b->igm.map.mesh.n_tets();
+  const BlockwiseReport& r = b->report;
+  m.extra = {{"zero_patches", r.plan.zero_patches}, {"zero_blocks", r.plan.zero_blocks},
+             {"sheets", r.plan.sheets},             {"pinned_sheets", r.plan.pinned_sheets},
+             {"moved_sheets", r.plan.moved_sheets}, {"cone_cells", r.cone_cells},
+             {"clipped_tets", r.clipped_tets}};
+  for (const StageTime& s : r.stages) m.extra["seconds_" + s.name] = s.seconds;
+  return m;
+}
+
+/// Complex + quantization + both methods on one input.
+Row run_input(const ParamMesh& input_raw, const std::string& family, const std::string& name,
+              bool walls_from_input, const Options& o) {
+  Row row;
+  row.family = family;
+  row.name = name;
+  row.walls = walls_from_input ? "stored" : "traced";
+  ParamMesh input = input_raw;
+  row.tets_in = input.mesh.n_tets();
+  const double c0 = cpu_seconds();
+  SanitizeOptions so;
+  so.align_walls = input.has_walls;
+  auto s = ensure_truly_seamless(input, so);
+  if (!s) {
+    row.skipped = "sanitize: " + s.error().message;
+    return row;
+  }
+  ComplexSource source;
+  source.walls_from_input = walls_from_input;
+  auto c = motorcycle_complex_for(input, source);
+  if (!c) {
+    row.skipped = "complex: " + c.error().message;
+    return row;
+  }
+  const McValidation v = validate(c->mc, c->mesh, c->analysis);
+  if (!v.ok()) {
+    row.skipped = "complex invalid: " + v.failures.front();
+    return row;
+  }
+  row.blocks = c->mc.n_blocks();
+  row.arcs = c->mc.n_arcs();
+  QuantizeOptions qo;
+  qo.scale = o.scale;
+  qo.range = o.range;
+  qo.time_limit = 120;
+  auto q = quantize(c->mc, qo);
+  if (!q) {
+    row.skipped = "quantize: " + q.error().message;
+    return row;
+  }
+  if (!check_quantization(c->mc, q->length).valid) {
+    row.skipped = "quantization invalid";
+    return row;
+  }
+  row.hexes = q->hexes;
+  row.zero_arcs = q->zero_arcs;
+  row.seconds_front = cpu_seconds() - c0;
+  if (o.global) row.global = run_global(*c, *q, o);
+  if (o.blockwise) row.blockwise = run_blockwise(*c, *q);
+  return row;
+}
+
+std::vector<std::pair<std::string, std::string>> dataset_files(const Options& o) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& e : fs::recursive_directory_iterator(o.dir + "/mc3d-samples")) {
+    if (e.path().extension() != ".hexex") continue;
+    out.emplace_back(e.path().parent_path().filename().string(), e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// The stress corpus: random polycubes (plain and jittered), prism-k, and refined variants.
+std::vector<std::pair<std::string, GenerateOptions>> corpus() {
+  std::vector<std::pair<std::string, GenerateOptions>> out;
+  for (int seed = 1; seed <= 12; ++seed) {
+    GenerateOptions g;
+    g.shape = ShapeKind::Polycube;
+    g.random_boxes = 3 + seed % 5;
+    g.seed = static_cast<std::uint64_t>(seed);
+    g.resolution = 1 + seed % 2;
+    out.emplace_back("polycube-" + std::to_string(seed), g);
+    g.jitter = 0.3;
+    g.scramble = seed % 2 == 0;
+    g.scramble_seed = static_cast<std::uint64_t>(seed);
+    out.emplace_back("polycube-" + std::to_string(seed) + "-jitter", g);
+  }
+  for (int k : {3, 5, 6}) {
+    for (int res : {1, 2, 3}) {
+      GenerateOptions g;
+      g.shape = ShapeKind::Prism;
+      g.prism_valence = k;
+      g.resolution = res;
+      out.emplace_back("prism-" + std::to_string(k) + "-r" + std::to_string(res), g);
+      g.jitter = 0.3;
+      out.emplace_back("prism-" + std::to_string(k) + "-r" + std::to_string(res) + "-jitter", g);
+    }
+  }
+  return out;
+}
+
+json row_json(const Row& r) {
+  auto mj = [](const MethodRun& m) {
+    if (!m.ran) return json();
+    json j = {{"valid", m.valid}, {"reason", m.reason}, {"seconds", m.seconds}, {"tets", m.tets}};
+    j.update(m.extra);
+    return j;
+  };
+  return {{"family", r.family}, {"name", r.name},   {"walls", r.walls},
+          {"tets_in", r.tets_in}, {"blocks", r.blocks}, {"arcs", r.arcs},
+          {"zero_arcs", r.zero_arcs}, {"hexes", r.hexes}, {"skipped", r.skipped},
+          {"seconds_front", r.seconds_front}, {"global", mj(r.global)},
+          {"blockwise", mj(r.blockwise)}};
+}
+
+void print_row(const Row& r) {
+  auto cell = [](const MethodRun& m) {
+    char buf[64];
+    if (!m.ran) return std::string("      -          ");
+    std::snprintf(buf, sizeof buf, "%5s %7.2f %7d", m.valid ? "yes" : "NO", m.seconds, m.tets);
+    return std::string(buf);
+  };
+  std::printf("%-30s %-6s %6d %5d %5d %5d %7lld | %s | %s\n", short_name(r.name).c_str(),
+              r.walls.c_str(), r.tets_in, r.blocks, r.arcs, r.zero_arcs,
+              static_cast<long long>(r.hexes), cell(r.global).c_str(), cell(r.blockwise).c_str());
+  if (!r.skipped.empty()) std::printf("    skipped: %s\n", r.skipped.c_str());
+  if (r.global.ran && !r.global.valid) std::printf("    global: %s\n", r.global.reason.c_str());
+  if (r.blockwise.ran && !r.blockwise.valid)
+    std::printf("    blockwise: %s\n", r.blockwise.reason.c_str());
+  std::fflush(stdout);
+}
+
+void summarize(const std::vector<Row>& rows) {
+  std::map<std::string, std::array<int, 5>> fam;  // inputs, global ok, blockwise ok, ran g, ran b
+  std::vector<double> tg, tb;
+  for (const Row& r : rows) {
+    auto& f = fam[r.family + " (" + r.walls + ")"];
+    ++f[0];
+    f[1] += r.global.valid;
+    f[2] += r.blockwise.valid;
+    f[3] += r.global.ran;
+    f[4] += r.blockwise.ran;
+    if (r.global.ran) tg.push_back(r.global.seconds);
+    if (r.blockwise.ran) tb.push_back(r.blockwise.seconds);
+  }
+  std::printf("\nvalid maps per family (inputs; global; blockwise)\n");
+  for (const auto& [name, f] : fam) {
+    std::printf("  %-40s %4d   global %4d / %-4d  blockwise %4d / %-4d\n", name.c_str(), f[0],
+                f[1], f[3], f[2], f[4]);
+  }
+  std::printf("median CPU seconds: global %.2f, blockwise %.2f\n", median(tg), median(tb));
+}
+
+bool parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (a == "--dataset") {
+      o.dataset = true;
+    } else if (a == "--corpus") {
+      o.corpus = true;
+    } else if (a == "--walls") {
+      const std::string w = next();
+      o.stored = w != "traced";
+      o.traced = w != "stored";
+    } else if (a == "--only") {
+      o.only = next();
+    } else if (a == "--methods") {
+      const std::string m = next();
+      o.global = m.find("global") != std::string::npos;
+      o.blockwise = m.find("blockwise") != std::string::npos;
+    } else if (a == "--scale") {
+      o.scale = std::atof(next().c_str());
+    } else if (a == "--range") {
+      o.range = next() == "pos" ? ArcRange::Positive : ArcRange::NonNegative;
+    } else if (a == "--barrier-iterations") {
+      o.barrier_iterations = std::atoi(next().c_str());
+    } else if (a == "--json") {
+      o.json_path = next();
+    } else if (!a.empty() && a[0] != '-') {
+      o.dir = a;
+    } else {
+      std::fprintf(stderr, "unknown option %s\n", a.c_str());
+      return false;
+    }
+  }
+  if (!o.dataset && !o.corpus) o.dataset = o.corpus = true;
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (!parse(argc, argv, o)) return 64;
+  const std::regex only(o.only.empty() ? ".*" : o.only);
+  std::printf("integer-grid map at s = %g, range %s: global (path constraints + barrier) vs "
+              "blockwise; CPU seconds of the igm step\n",
+              o.scale, to_string(o.range));
+  std::printf("%-30s %-6s %6s %5s %5s %5s %7s | %-21s | %-21s\n", "input", "walls", "tets",
+              "blks", "arcs", "zero", "hexes", "global  ok   sec   tets", "blockwise ok sec tets");
+  std::vector<Row> rows;
+  if (o.dataset) {
+    for (const auto& [family, path] : dataset_files(o)) {
+      const std::string name = fs::path(path).stem().string();
+      if (!std::regex_search(name, only)) continue;
+      auto pm = load_param_mesh(path);
+      if (!pm) {
+        std::printf("%s: %s\n", name.c_str(), pm.error().message.c_str());
+        continue;
+      }
+      for (int w = 0; w < 2; ++w) {
+        if ((w == 0 && !o.stored) || (w == 1 && !o.traced)) continue;
+        rows.push_back(run_input(*pm, family, name, w == 0, o));
+        print_row(rows.back());
+      }
+    }
+  }
+  if (o.corpus) {
+    for (auto& [name, g] : corpus()) {
+      if (!std::regex_search(name, only)) continue;
+      auto shape = generate(g);
+      if (!shape) {
+        std::printf("%s: %s\n", name.c_str(), shape.error().message.c_str());
+        continue;
+      }
+      const std::string family = name.substr(0, name.find('-')) +
+                                 (name.find("jitter") != std::string::npos ? "-jitter" : "");
+      rows.push_back(run_input(shape->mesh, family, name, false, o));
+      print_row(rows.back());
+    }
+  }
+  summarize(rows);
+  if (!o.json_path.empty()) {
+    json j = json::array();
+    for (const Row& r : rows) j.push_back(row_json(r));
+    std::ofstream(o.json_path) << j.dump(1) << "\n";
+  }
+  return 0;
+}
