@@ -27,10 +27,10 @@ hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
 hexquant_add_stage(blockwise SOURCES blockwise/blockwise.cpp blockwise/layout.cpp
   blockwise/layout_check.cpp blockwise/layout_loop.cpp blockwise/cone.cpp blockwise/clip.cpp
-  blockwise/overlay.cpp blockwise/assemble.cpp DEPS hexquant::mc hexquant::igm)
+  blockwise/overlay.cpp blockwise/selective.cpp blockwise/round.cpp blockwise/assemble.cpp DEPS hexquant::mc hexquant::igm)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
-  hexquant::extract)
+  hexquant::extract hexquant::blockwise)
 
 
 # The command-line interface: one cmd_<name>.cpp per command.
@@ -42,8 +42,8 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_sanitize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_quantize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_igm.cpp)
-list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp cli/blockwise_report.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
-  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline
+  hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::blockwise
   CLI11::CLI11 nlohmann_json::nlohmann_json)

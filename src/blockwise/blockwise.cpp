@@ -59,19 +59,20 @@ Result<std::vector<blockwise::BlockCone>> build_cones(const MotorcycleComplex& m
                     "blockwise: the layout stays non-positive for every epsilon tried");
 }
 
-void fill_report(const ParamMesh& map, const MotorcycleComplex& mc,
-                 const std::vector<std::int64_t>& length, const BlockwiseOptions& options,
-                 IgmReport& r) {
+void fill_report(const ParamMesh& map, const blockwise::Layout& lay,
+                 const BlockwiseOptions& options, IgmReport& r) {
   const ParamAnalysis pa = analyze(map);
   r.check = check_integer_grid_map(map, pa, options.check);
   r.valid_igm = r.check.valid;
   r.volume = r.check.volume;
   r.hexes = static_cast<std::int64_t>(std::llround(r.volume.get_d()));
+  // The quantized volume: sum over blocks of the products of their integer extents.
   std::int64_t expected = 0;
-  for (const Block& b : mc.blocks) {
-    (void)b;
+  for (std::size_t b = 0; b < lay.qbox_lo.size(); ++b) {
+    std::int64_t v = 1;
+    for (int k = 0; k < 3; ++k) v *= lay.qbox_hi[b][k] - lay.qbox_lo[b][k];
+    expected += v;
   }
-  (void)length;
   r.expected_hexes = expected;
   r.inverted_tets = pa.inverted_tets + pa.degenerate_tets;
   r.inverted_tets_before = r.inverted_tets;
@@ -116,10 +117,16 @@ Result<BlockwiseResult> compute_blockwise_igm(const ParamMesh& pm, const ParamAn
                       std::to_string(rep.plan.moved_sheets) + " moved plane classes, " +
                       std::to_string(rep.cone_cells) + " cone cells");
   sw.reset();
-  auto ov = blockwise::build_overlay(pm, mc, *cones);
+  auto ov = blockwise::build_overlay(pm, mc, *cones, options.check_tiling);
   if (!ov) return ov.error();
   rep.clipped_tets = ov->clipped_tets;
+  rep.multi_piece_tets = ov->multi_piece_tets;
+  rep.subdivided_tets = ov->subdivided_tets;
+  rep.overlay_rounds = ov->rounds;
   rep.stages.push_back({"overlay", sw.seconds()});
+  sw.reset();
+  rep.exact_vertices = blockwise::round_new_vertices(mc, *ov, pm.mesh.n_vertices());
+  rep.stages.push_back({"round", sw.seconds()});
   sw.reset();
   auto map = blockwise::assemble_map(pm, mc, std::move(ov).value());
   if (!map) return map.error();
@@ -128,7 +135,7 @@ Result<BlockwiseResult> compute_blockwise_igm(const ParamMesh& pm, const ParamAn
   rep.stages.push_back({"assemble", sw.seconds()});
   sw.reset();
   IgmReport& ir = out.igm.report;
-  fill_report(*map, mc, length, options, ir);
+  fill_report(*map, *lay, options, ir);
   rep.stages.push_back({"check", sw.seconds()});
   out.igm.map = std::move(map).value();
   rep.seconds = total.seconds();

@@ -53,6 +53,8 @@ struct BlockwiseOptions {
   /// Run the layout checks (positive arcs, boxes, tilings of the block sides, integer
   /// transitions and critical coordinates) before building the map. Default on.
   bool check_layout = true;
+  /// Also check exactly that the pieces of every tet tile it (costly; the tests switch it on).
+  bool check_tiling = false;
   Logger logger;
 };
 
@@ -73,7 +75,11 @@ struct BlockwiseReport {
   int cone_cells = 0;          // cells of the cone maps over all blocks
   int tets_in = 0, tets = 0;   // input tets, output tets
   int vertices_in = 0, vertices = 0;
-  int clipped_tets = 0;        // input tets cut into more than one piece
+  int clipped_tets = 0;        // input tets clipped against the cone cells (interpolation failed)
+  int multi_piece_tets = 0;    // clipped tets cut into more than one piece
+  int subdivided_tets = 0;     // unclipped tets coned from their centroid to conform
+  int overlay_rounds = 0;      // rounds of the selective overlay
+  int exact_vertices = 0;      // vertices that keep exact (not rounded) map values
   std::vector<StageTime> stages;
   double seconds = 0;
 };

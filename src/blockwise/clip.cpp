@@ -15,6 +15,7 @@ namespace hexquant::blockwise {
 Polytope make_tet(const std::array<Vec3Q, 4>& p) {
   Polytope t;
   t.v.assign(p.begin(), p.end());
+  for (const Vec3Q& x : p) t.vd.push_back(to_double(x));
   for (int i = 0; i < 4; ++i) {
     // Vertex i lies on every face except face i.
     t.on_tet_face.push_back(static_cast<std::uint8_t>(0xF & ~(1u << i)));
@@ -25,12 +26,12 @@ Polytope make_tet(const std::array<Vec3Q, 4>& p) {
 
 bool clip(Polytope& p, const Plane& h) {
   const int n = static_cast<int>(p.v.size());
-  std::vector<Rational> val(n);
+  std::vector<Rational> val(n);  // exact h, computed where an edge crosses the plane
+  std::vector<char> has_val(n, 0);
   std::vector<int> sg(n);
   bool any_in = false, any_out = false;
   for (int i = 0; i < n; ++i) {
-    val[i] = h.eval(p.v[i]);
-    sg[i] = sgn(val[i]);
+    sg[i] = h.sign(p.v[i], p.vd[i]);
     any_in = any_in || sg[i] < 0;
     any_out = any_out || sg[i] > 0;
   }
@@ -42,14 +43,22 @@ bool clip(Polytope& p, const Plane& h) {
     const auto it = cut.find(key);
     if (it != cut.end()) return it->second;
     // p = a + t (b - a), t = h(a) / (h(a) - h(b)) in (0, 1).
+    for (int x : {a, b}) {
+      if (!has_val[x]) {
+        val[x] = h.eval(p.v[x]);
+        has_val[x] = 1;
+      }
+    }
     const Rational t = val[a] / (val[a] - val[b]);
     Vec3Q x = p.v[b] - p.v[a];
     x = t * x;
     x += p.v[a];
     const int id = static_cast<int>(p.v.size());
+    p.vd.push_back(to_double(x));
     p.v.push_back(std::move(x));
     p.on_tet_face.push_back(p.on_tet_face[a] & p.on_tet_face[b]);
     val.push_back(Rational(0));
+    has_val.push_back(1);
     sg.push_back(0);
     cut.emplace(key, id);
     return id;
@@ -92,6 +101,7 @@ bool clip(Polytope& p, const Plane& h) {
       if (renum[x] < 0) {
         renum[x] = static_cast<int>(out.v.size());
         out.v.push_back(std::move(p.v[x]));
+        out.vd.push_back(p.vd[x]);
         out.on_tet_face.push_back(p.on_tet_face[x]);
       }
       x = renum[x];

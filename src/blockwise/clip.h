@@ -16,6 +16,7 @@ namespace hexquant::blockwise {
 
 struct Polytope {
   std::vector<Vec3Q> v;
+  std::vector<Vec3d> vd;  // v rounded
   /// Per vertex: bit i set iff the vertex lies on face i (0..3) of the tet the polytope started
   /// from (3 bits: a corner of that tet).
   std::vector<std::uint8_t> on_tet_face;

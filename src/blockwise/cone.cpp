@@ -21,6 +21,21 @@ Rational Plane::eval(const Vec3Q& x) const {
   return s;
 }
 
+void Plane::round() {
+  for (int i = 0; i < 3; ++i) nd[i] = n[i].get_d();
+  nd[3] = k.get_d();
+}
+
+int Plane::sign(const Vec3Q& x, const Vec3d& xd) const {
+  // Every rounded input has relative error <= 2^-52; the products and the three additions add
+  // <= 4 u (u = 2^-53) of sum |terms|: 4e-15 * sum |terms| bounds the error with a wide margin.
+  const double t0 = nd[0] * xd[0], t1 = nd[1] * xd[1], t2 = nd[2] * xd[2];
+  const double h = t0 + t1 + t2 - nd[3];
+  const double mag = std::abs(t0) + std::abs(t1) + std::abs(t2) + std::abs(nd[3]);
+  if (std::isfinite(h) && mag > 1e-200 && std::abs(h) > 4e-15 * mag) return h > 0 ? 1 : -1;
+  return sgn(eval(x));
+}
+
 Vec3Q Affine::apply(const Vec3Q& x) const {
   Vec3Q y = b;
   for (int r = 0; r < 3; ++r)
@@ -77,6 +92,7 @@ Plane plane_through(const Vec3Q& a, const Vec3Q& b, const Vec3Q& c, const Vec3Q&
     p.n = -p.n;
     p.k = -p.k;
   }
+  p.round();
   return p;
 }
 

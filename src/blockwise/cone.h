@@ -17,7 +17,12 @@ namespace hexquant::blockwise {
 struct Plane {
   Vec3Q n;
   Rational k;
+  std::array<double, 4> nd{};  // n and k rounded, for the filtered sign
   Rational eval(const Vec3Q& x) const;
+  /// Exact sign of h at x; xd = x rounded (mpq_get_d). A floating-point filter with a forward
+  /// error bound decides most cases, the rest is evaluated in rationals.
+  int sign(const Vec3Q& x, const Vec3d& xd) const;
+  void round();  // sets nd from n, k
 };
 
 /// x -> M x + b, exact; M row-major.

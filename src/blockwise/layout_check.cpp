@@ -61,8 +61,8 @@ Result<bool> check_arcs(const MotorcycleComplex& mc, const std::vector<std::int6
   return true;
 }
 
-// Each node occurrence stays on the sides of its block box it is on in the seamless chart, along
-// every axis where the quantized box is not flat.
+// Each node occurrence on a side of its block box in the seamless chart stays on that side of the
+// quantized box (a node inside may reach a side through zero arcs).
 Result<bool> check_blocks(const MotorcycleComplex& mc, const Layout& lay) {
   for (int n = 0; n < mc.n_nodes(); ++n) {
     const Node& node = mc.nodes[n];
@@ -75,9 +75,9 @@ Result<bool> check_blocks(const MotorcycleComplex& mc, const Layout& lay) {
       for (int k = 0; k < 3; ++k) {
         if (lay.qbox_lo[b][k] == lay.qbox_hi[b][k]) continue;
         const bool lo = sec.position[k] == block.lo[k], hi = sec.position[k] == block.hi[k];
-        if (lo != (q[k] == lay.qbox_lo[b][k]) || hi != (q[k] == lay.qbox_hi[b][k])) {
+        if ((lo && q[k] != lay.qbox_lo[b][k]) || (hi && q[k] != lay.qbox_hi[b][k])) {
           return failure("node " + std::to_string(n) + " moves to another side of block " +
-                         std::to_string(b) + "'s box");
+                         std::to_string(b) + "'s box (axis " + std::to_string(k) + ": seamless " + to_string(sec.position[k]) + " in [" + to_string(block.lo[k]) + ", " + to_string(block.hi[k]) + "], quantized " + std::to_string(q[k]) + " in [" + std::to_string(lay.qbox_lo[b][k]) + ", " + std::to_string(lay.qbox_hi[b][k]) + "])");
         }
       }
       const Vec3Q& x = lay.position[o];

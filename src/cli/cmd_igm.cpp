@@ -7,6 +7,7 @@
 #include "igm/igm.h"
 #include "io/hexex.h"
 #include "param/param.h"
+#include "cli/blockwise_report.h"
 #include "pipeline/pipeline.h"
 
 namespace hexquant::cli {
@@ -14,7 +15,7 @@ namespace {
 
 struct IgmCliOptions {
   CommonOptions common;
-  std::string input, output, constraints, quantizer = "qgp";
+  std::string input, output, constraints, quantizer = "qgp", igm_method = "auto";
   std::string range = "integer";
   bool walls_from_input = false;
   double time_limit = 300;
@@ -119,6 +120,7 @@ int run_compute(IgmCliOptions o) {
     po.quantize_time_limit = o.time_limit;
     po.injectivity = inj;
     po.extract = false;
+    po.igm_method = parse_igm_method(o.igm_method);
     po.logger = log;
     auto pr = run_pipeline(std::move(*pm), po);
     if (!pr) return report_error(pr.error(), o.common);
@@ -134,6 +136,7 @@ int run_compute(IgmCliOptions o) {
     quantized["path_constraints"] = pr->path_constraints;
     quantized["tets"] = pr->tets;
     quantized["range"] = to_string(po.range);
+    add_igm_method_json(*pr, quantized);
     pipeline_stages = pr->stages;
     res = std::move(*pr->igm);
   } else if (qgp) {
@@ -174,6 +177,9 @@ int run_compute(IgmCliOptions o) {
   j["hexes"] = r.hexes;
   if (qgp) j["expected_hexes"] = r.expected_hexes;
   if (!quantized.is_null()) j["quantization"] = quantized;
+  // Which method produced the map: global / blockwise (qgp in-process), global (--constraints),
+  // rounding.
+  j["method"] = !quantized.is_null() ? quantized["method"] : Json(qgp ? "global" : "rounding");
   j["volume"] = r.volume.get_d();
   j["inverted_tets_before"] = r.inverted_tets_before;
   j["inverted_tets"] = r.inverted_tets;
@@ -271,6 +277,11 @@ void register_igm(CLI::App& app, Commands& commands) {
                 "qgp: build the motorcycle complex from the input's walls instead of tracing it");
   cmd->add_option("--time-limit", o->time_limit, "qgp: seconds for the quantization's IQP solves")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--igm-method", o->igm_method,
+                  "qgp: global (path constraints + injectivity repair), blockwise (collapse + "
+                  "cube maps, injective by construction; needs arc lengths >= 0) or auto "
+                  "(global, blockwise if that fails; default)")
+      ->check(CLI::IsMember({"auto", "global", "blockwise"}));
   cmd->add_option("--constraints", o->constraints,
                   "Path-constraint file (format: see README, 'hexquant-path-constraints 1'); its "
                   "scale is used unless --scale/--hexes is given")

@@ -2,6 +2,7 @@
 // hexquant mesh IN.hexex -o OUT.mesh: the whole pipeline (src/pipeline) in one command.
 #include <cstdio>
 
+#include "cli/blockwise_report.h"
 #include "cli/common.h"
 #include "cli/extract_report.h"
 #include "pipeline/pipeline.h"
@@ -13,7 +14,7 @@ struct MeshCliOptions {
   CommonOptions common;
   std::string input, output, igm_output;
   double hexes = 0, scale = 0;
-  std::string range = "integer", quantizer = "qgp";
+  std::string range = "integer", quantizer = "qgp", igm_method = "auto";
   bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
   bool require_positive = false;
   double time_limit = 300;
@@ -44,6 +45,7 @@ int run_mesh(const MeshCliOptions& o) {
   po.walls_from_input = o.walls_from_input;
   po.quantize_time_limit = o.time_limit;
   po.require_positive_jacobian = o.require_positive;
+  po.igm_method = parse_igm_method(o.igm_method);
   po.logger = log;
   auto r = run_pipeline(std::move(*pm), po);
   if (!r) return report_error(r.error(), o.common);
@@ -128,6 +130,7 @@ int run_mesh(const MeshCliOptions& o) {
     g["mean_det"] = ir.mean_det;
     g["stiffening_iterations"] = ir.stiffening_iterations;
     g["barrier_iterations"] = ir.barrier_iterations;
+    add_igm_method_json(*r, g);
     j["igm"] = g;
   }
   j["written"] = written;
@@ -180,6 +183,11 @@ void register_mesh(CLI::App& app, Commands& commands) {
                   "qgp: guaranteed-valid quantization (default); rounding: the classical "
                   "incremental rounding baseline")
       ->check(CLI::IsMember({"qgp", "rounding"}));
+  cmd->add_option("--igm-method", o->igm_method,
+                  "Integer-grid map: global (path constraints + injectivity repair), blockwise "
+                  "(collapse + cube maps, injective by construction; needs arc lengths >= 0) or "
+                  "auto (global, blockwise if that fails; default)")
+      ->check(CLI::IsMember({"auto", "global", "blockwise"}));
   cmd->add_flag("--walls-from-input", o->walls_from_input,
                 "Build the motorcycle complex from the input's wall section instead of tracing");
   cmd->add_flag("--no-sanitize", o->no_sanitize,

@@ -13,6 +13,10 @@ const char* to_string(Quantizer q) {
   return q == Quantizer::Qgp ? "qgp" : "rounding";
 }
 
+const char* to_string(IgmMethod m) {
+  return m == IgmMethod::Auto ? "auto" : (m == IgmMethod::Global ? "global" : "blockwise");
+}
+
 std::int64_t PipelineResult::quantized_hexes() const {
   if (quantization) return quantization->hexes;
   if (igm) return igm->report.hexes;
@@ -95,6 +99,49 @@ void extract_and_check(PipelineResult& r, const PipelineOptions& o, StageClock& 
     r.verdict = "the hex count " + std::to_string(r.mesh->n_hexes()) +
                 " differs from the quantized volume " + std::to_string(r.quantized_hexes());
   }
+}
+
+Result<Quantization> requantize(const MotorcycleComplex& mc, const PipelineOptions& o, double scale,
+                                ArcRange range, PipelineResult& r) {
+  QuantizeOptions qo;
+  qo.scale = scale;
+  qo.range = range;
+  qo.time_limit = o.quantize_time_limit;
+  qo.logger = o.logger;
+  auto q = quantize(mc, qo);
+  if (!q) return q.error();
+  r.quantization_check = check_quantization(mc, q->length);
+  if (!r.quantization_check.valid)
+    return make_error(ErrorCode::StageFailed, "re-quantization with range " +
+                                                  std::string(to_string(range)) + " is invalid");
+  r.warnings.push_back("blockwise map: re-quantized with range " + std::string(to_string(range)) +
+                       " (" + std::to_string(q->hexes) + " hexes)");
+  return q;
+}
+
+/// The blockwise map (src/blockwise) for the pipeline's quantization; lengths >= 0 are needed, and
+/// zero arcs that cannot collapse need a Z>0 quantization.
+Result<IgmResult> blockwise_map(const TracedComplex& c, const PipelineOptions& o, double scale,
+                                PipelineResult& r) {
+  if (r.quantization->negative_arcs > 0) {
+    auto q = requantize(c.mc, o, scale, ArcRange::NonNegative, r);
+    if (!q) return q.error();
+    r.quantization = std::move(q).value();
+  }
+  BlockwiseOptions bo;
+  bo.logger = o.logger;
+  auto b = compute_blockwise_igm(c.mesh, c.analysis, c.mc, r.quantization->length, bo);
+  if (!b && b.error().code == ErrorCode::StageFailed && r.quantization->zero_arcs > 0) {
+    o.logger.info("blockwise: " + b.error().message);
+    auto q = requantize(c.mc, o, scale, ArcRange::Positive, r);
+    if (!q) return q.error();
+    r.quantization = std::move(q).value();
+    b = compute_blockwise_igm(c.mesh, c.analysis, c.mc, r.quantization->length, bo);
+  }
+  if (!b) return b.error();
+  r.blockwise = b->report;
+  r.igm_method = "blockwise";
+  return std::move(b->igm);
 }
 
 }  // namespace
@@ -184,16 +231,30 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
     r.path_constraints = static_cast<int>(pcs->constraints.size());
     clock.done("path_constraints", count_line("constraints", r.path_constraints));
 
-    IgmOptions io;
-    // Energy target s' J_in with s' = cbrt(quantized hexes / V): the scale the quantized lengths
-    // actually realize. At coarse targets the quantization rounds lengths up (l >= 1 on links),
-    // and aiming the map at the requested s instead would fight the constraints.
-    io.scale = scale_for_hex_count(static_cast<double>(r.quantization->hexes), volume.get_d());
-    io.injectivity = o.injectivity;
-    io.logger = o.logger;
-    auto igm = compute_integer_grid_map(c->mesh, c->analysis, *pcs, io);
-    if (!igm) return igm.error();
-    r.igm = std::move(igm).value();
+    if (o.igm_method != IgmMethod::Blockwise) {
+      IgmOptions io;
+      // Energy target s' J_in with s' = cbrt(quantized hexes / V): the scale the quantized lengths
+      // actually realize. At coarse targets the quantization rounds lengths up (l >= 1 on links),
+      // and aiming the map at the requested s instead would fight the constraints.
+      io.scale = scale_for_hex_count(static_cast<double>(r.quantization->hexes), volume.get_d());
+      io.injectivity = o.injectivity;
+      io.logger = o.logger;
+      auto igm = compute_integer_grid_map(c->mesh, c->analysis, *pcs, io);
+      if (!igm) return igm.error();
+      r.igm = std::move(igm).value();
+      r.igm_method = "global";
+    }
+    const bool global_ok = r.igm && r.igm->report.valid_igm;
+    if (o.igm_method == IgmMethod::Blockwise || (o.igm_method == IgmMethod::Auto && !global_ok)) {
+      if (r.igm) {
+        r.global_verdict = r.igm->report.check.reason;
+        clock.done("igm", "INVALID global integer-grid map (" + r.global_verdict +
+                              "), trying the blockwise map");
+      }
+      auto b = blockwise_map(*c, o, r.scale, r);
+      if (!b) return b.error();
+      r.igm = std::move(b).value();
+    }
   }
   const IgmReport& ir = r.igm->report;
   clock.done("igm", std::string(ir.valid_igm ? "valid" : "INVALID") + " integer-grid map, " +

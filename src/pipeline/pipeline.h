@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "blockwise/blockwise.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "extract/extract.h"
@@ -28,6 +29,14 @@ enum class Quantizer {
   Rounding,  // incremental rounding of the relaxed seamless map (the baseline)
 };
 const char* to_string(Quantizer q);
+
+/// How the integer-grid map is built from the quantization (qgp only).
+enum class IgmMethod {
+  Auto,       // global; if that map is not valid, blockwise
+  Global,     // path constraints + injectivity repair on the traced mesh (src/igm)
+  Blockwise,  // collapse + cube maps + exact overlay (src/blockwise): injective by construction
+};
+const char* to_string(IgmMethod m);
 
 struct PipelineOptions {
   Quantizer quantizer = Quantizer::Qgp;
@@ -49,6 +58,10 @@ struct PipelineOptions {
   bool require_positive_jacobian = false;
   double quantize_time_limit = 300;
   InjectivityOptions injectivity;  // for both quantizers
+  /// qgp: which integer-grid map to build. The blockwise map needs arc lengths >= 0: with negative
+  /// arcs the pipeline re-quantizes with range Z>=0 for it, and if the zero arcs of that
+  /// quantization cannot be collapsed, with range Z>0 (reported in `warnings`).
+  IgmMethod igm_method = IgmMethod::Auto;
   ExtractOptions extraction;
   CheckOptions hex_check;
   Logger logger;  // one progress line per stage
@@ -71,8 +84,12 @@ struct PipelineResult {
   std::optional<Quantization> quantization;
   QuantizationCheck quantization_check;
   int path_constraints = 0;
-  // Integer-grid map (igm.map lives on the traced mesh for qgp, on the input mesh for rounding).
+  // Integer-grid map (igm.map lives on the traced mesh for qgp, on the input mesh for rounding,
+  // on a refinement of the traced mesh for blockwise).
   std::optional<IgmResult> igm;
+  std::string igm_method;      // "global" or "blockwise": which method produced `igm`
+  std::string global_verdict;  // auto: why the global map was not taken ("" if it was)
+  std::optional<BlockwiseReport> blockwise;
   // Hex mesh.
   std::optional<HexMesh> mesh;
   std::optional<ExtractStats> extract_stats;
