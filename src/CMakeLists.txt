@@ -26,8 +26,8 @@ hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)
 hexquant_add_stage(blockwise SOURCES blockwise/blockwise.cpp blockwise/layout.cpp
-  blockwise/layout_check.cpp blockwise/layout_loop.cpp blockwise/cone.cpp blockwise/clip.cpp
-  blockwise/overlay.cpp blockwise/selective.cpp blockwise/round.cpp blockwise/assemble.cpp DEPS hexquant::mc hexquant::igm)
+  blockwise/layout_check.cpp blockwise/layout_loop.cpp blockwise/layout_lp.cpp blockwise/cone.cpp blockwise/clip.cpp
+  blockwise/overlay.cpp blockwise/selective.cpp blockwise/round.cpp blockwise/assemble.cpp DEPS hexquant::mc hexquant::igm PkgConfig::CBC)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
   hexquant::extract hexquant::blockwise)

@@ -60,26 +60,29 @@ struct BlockwiseOptions {
 
 /// The connectivity-only collapse plan (step 1).
 struct CollapsePlan {
-  int zero_arcs = 0;     // arcs with l_a = 0
-  int zero_patches = 0;  // patches with a zero extent
-  int zero_blocks = 0;   // blocks with a zero extent
-  int sheets = 0;        // sheet classes (node planes joined by arcs and patch transitions)
-  int pinned_sheets = 0; // sheets held at D = 0 by a critical entity (or by their own holonomy)
-  int moved_sheets = 0;  // sheets with D != 0
-  /// D values are integer multiples of 1 / denominator (|D| < 1/2).
+  int zero_arcs = 0;       // arcs with l_a = 0
+  int zero_patches = 0;    // patches with a zero extent
+  int zero_blocks = 0;     // blocks with a zero extent
+  int sheets = 0;          // sheet classes (node planes joined by arcs and patch transitions)
+  int pinned_sheets = 0;   // sheets held at D = 0 by a critical entity (or by their own holonomy)
+  int moved_sheets = 0;    // sheets with D != 0
+  int moved_elements = 0;  // node coordinates with D != 0
+  /// The zero elements needed the affine plan (tilted strips and slabs), not only moved planes.
+  bool affine = false;
+  /// epsilon = 1 / denominator before any shrinking (|D| < 1/2).
   std::int64_t denominator = 1;
 };
 
 struct BlockwiseReport {
   CollapsePlan plan;
-  int cone_cells = 0;          // cells of the cone maps over all blocks
-  int tets_in = 0, tets = 0;   // input tets, output tets
+  int cone_cells = 0;         // cells of the cone maps over all blocks
+  int tets_in = 0, tets = 0;  // input tets, output tets
   int vertices_in = 0, vertices = 0;
-  int clipped_tets = 0;        // input tets clipped against the cone cells (interpolation failed)
-  int multi_piece_tets = 0;    // clipped tets cut into more than one piece
-  int subdivided_tets = 0;     // unclipped tets coned from their centroid to conform
-  int overlay_rounds = 0;      // rounds of the selective overlay
-  int exact_vertices = 0;      // vertices that keep exact (not rounded) map values
+  int clipped_tets = 0;      // input tets clipped against the cone cells (interpolation failed)
+  int multi_piece_tets = 0;  // clipped tets cut into more than one piece
+  int subdivided_tets = 0;   // unclipped tets coned from their centroid to conform
+  int overlay_rounds = 0;    // rounds of the selective overlay
+  int exact_vertices = 0;    // vertices that keep exact (not rounded) map values
   std::vector<StageTime> stages;
   double seconds = 0;
 };

@@ -7,93 +7,19 @@
 // on their integer planes and lines). A zero arc along axis k needs D_k(to) - D_k(from) > 0 in
 // its direction; positive arcs (l >= 1) are never violated by |D| < 1/2.
 #include "blockwise/layout.h"
+#include "blockwise/layout_detail.h"
 
 #include <algorithm>
-#include <numeric>
-#include <map>
-#include <tuple>
 #include <array>
+#include <numeric>
 #include <string>
 
 namespace hexquant::blockwise {
 namespace {
 
-/// Union-find over values v(x) in {+-v(root)} (parity), with a "forced zero" flag per root: a
-/// class whose elements are tied with both parities, or that holds a pinned element, is 0.
-class ParityUnionFind {
- public:
-  explicit ParityUnionFind(int n) : parent_(n), parity_(n, 1), zero_(n, 0) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  /// Root of x; `p` gets the parity with v(x) = p * v(root).
-  int find(int x, int& p) {
-    int r = x, acc = 1;
-    while (parent_[r] != r) {
-      acc *= parity_[r];
-      r = parent_[r];
-    }
-    int cur = x, cur_par = acc;
-    while (parent_[cur] != cur) {  // path compression, keeping parities relative to the root
-      const int next = parent_[cur];
-      const int next_par = cur_par * parity_[cur];
-      parent_[cur] = r;
-      parity_[cur] = static_cast<std::int8_t>(cur_par);
-      cur = next;
-      cur_par = next_par;
-    }
-    p = acc;
-    return r;
-  }
-  /// Ties v(x) = s * v(y).
-  void unite(int x, int y, int s, const char* tag = "?") {
-    dbg_edges.push_back({x, y, tag});
-    int px = 1, py = 1;
-    const int rx = find(x, px), ry = find(y, py);
-    if (rx == ry) {
-      if (px != s * py) zero_[rx] = 1;
-      return;
-    }
-    parent_[rx] = ry;
-    parity_[rx] = static_cast<std::int8_t>(px * s * py);
-    zero_[ry] = zero_[ry] | zero_[rx];
-  }
-  void pin(int x, const char* tag = "pin") {
-    int p = 1;
-    zero_[find(x, p)] = 1;
-    dbg_pins.push_back({x, tag});
-  }
-  std::vector<std::pair<int, std::string>> dbg_pins;
-  std::vector<std::tuple<int, int, std::string>> dbg_edges;
-  std::string path_to_pin(int x0) {
-    std::map<int, std::vector<std::pair<int, std::string>>> adj;
-    for (auto& [a, b, t] : dbg_edges) { adj[a].push_back({b, t}); adj[b].push_back({a, t}); }
-    std::map<int, std::string> pinned;
-    for (auto& [a, t] : dbg_pins) pinned[a] = t;
-    std::map<int, std::pair<int, std::string>> prev;
-    std::vector<int> q{x0}; prev[x0] = {-1, ""};
-    for (size_t i = 0; i < q.size(); ++i) {
-      int v = q[i];
-      if (pinned.count(v)) {
-        std::string s = "pinned(" + pinned[v] + ") el " + std::to_string(v);
-        while (prev[v].first >= 0) { s += " <-" + prev[v].second + "- " + std::to_string(prev[v].first); v = prev[v].first; }
-        return s;
-      }
-      for (auto& [w, t] : adj[v]) if (!prev.count(w)) { prev[w] = {v, t}; q.push_back(w); }
-    }
-    return "no pin path (parity?)";
-  }
-  bool zero(int root) const { return zero_[root] != 0; }
-
- private:
-  std::vector<int> parent_;
-  std::vector<std::int8_t> parity_;
-  std::vector<char> zero_;
-};
-
-/// The two node occurrences of every arc wedge (same order as Arc::wedges).
-struct WedgeEnds {
-  int from = -1, to = -1;
-};
+using detail::AffineGroup;
+using detail::ParityUnionFind;
+using detail::WedgeEnds;
 
 Vec3Q step(const Vec3Q& p, Dir d, const Rational& len) {
   Vec3Q q = p;
@@ -152,8 +78,10 @@ void pin_and_link(const MotorcycleComplex& mc, const Occurrences& occ,
       const int k = dir_axis(arc.wedges[i].dir);
       for (int j = 0; j < 3; ++j) {
         if (j == k) continue;
-        uf.pin(3 * ends[a][i].from + j, "line");
-        uf.pin(3 * ends[a][i].to + j, "line");
+        uf.pin(3 * ends[a][i].from + j,
+               (arc.singular ? "singular arc " : "feature arc ") + std::to_string(a));
+        uf.pin(3 * ends[a][i].to + j,
+               (arc.singular ? "singular arc " : "feature arc ") + std::to_string(a));
       }
     }
   }
@@ -163,40 +91,51 @@ void pin_and_link(const MotorcycleComplex& mc, const Occurrences& occ,
       const int oa = occ.of(NodeId(n), l.a);
       const Patch& patch = mc.patches[l.halfpatch.patch().idx];
       const int normal = dir_axis(halfpatch_normal(mc, l.halfpatch));
-      if (l.b < 0 || patch.feature) uf.pin(3 * oa + normal, "bpatch");  // boundary / feature planes
+      if (l.b < 0 || patch.feature)
+        uf.pin(3 * oa + normal, (l.b < 0 ? "boundary patch " : "feature patch ") +
+                                    std::to_string(l.halfpatch.patch().idx));
       if (l.b < 0) continue;
       const int ob = occ.of(NodeId(n), l.b);
       const Rotation r = halfpatch_transition(mc, l.halfpatch).rotation;
       for (int i = 0; i < 3; ++i) {
         int sign = 1;
         const int j = r.image_of_axis(i, sign);
-        uf.unite(3 * oa + i, 3 * ob + j, sign, "link");
+        uf.unite(3 * oa + i, 3 * ob + j, sign);
       }
     }
     if (node.feature) {
       for (std::size_t s = 0; s < node.sectors.size(); ++s)
-        for (int j = 0; j < 3; ++j) uf.pin(3 * occ.of(NodeId(n), static_cast<int>(s)) + j, "fnode");
+        for (int j = 0; j < 3; ++j)
+          uf.pin(3 * occ.of(NodeId(n), static_cast<int>(s)) + j,
+                 "feature node " + std::to_string(n));
     }
   }
 }
 
-/// The ties the zero elements need to stay valid to first order in epsilon (non-zero elements
-/// absorb any small displacement): a zero arc stays axis-aligned; a zero patch stays in one plane
-/// and its two long sides stay straight lines parallel to them; a block of zero extent along x
-/// keeps both of its x-faces planar and perpendicular to x. These are the only ties: regular walls
-/// away from zero elements may tilt by O(epsilon), which is what lets a zero element borrow space
-/// where the critical entities leave none in a plane (paper Fig. 7 centre).
-Result<bool> tie_zero_elements(const MotorcycleComplex& mc, const std::vector<std::int64_t>& length,
-                               const Layout& lay, const std::vector<std::vector<WedgeEnds>>& ends,
-                               ParityUnionFind& uf) {
+/// What the zero elements need to stay valid to first order in epsilon (non-zero elements absorb
+/// any small displacement): a zero arc stays axis-aligned (exact ties); a zero patch stays planar
+/// and its two long sides straight, a block of zero extent along x keeps both of its x-faces
+/// planar (affine groups). Regular walls away from zero elements may tilt by O(epsilon), which is
+/// what lets a zero element borrow space where the critical entities leave none in a plane
+/// (paper Fig. 7 centre).
+Result<std::vector<AffineGroup>> zero_elements(const MotorcycleComplex& mc,
+                                               const std::vector<std::int64_t>& length,
+                                               const Layout& lay,
+                                               const std::vector<std::vector<WedgeEnds>>& ends,
+                                               ParityUnionFind& uf) {
   for (int a = 0; a < mc.n_arcs(); ++a) {
     if (length[a] != 0) continue;
     for (std::size_t i = 0; i < mc.arcs[a].wedges.size(); ++i) {
       const int k = dir_axis(mc.arcs[a].wedges[i].dir);
       for (int j = 0; j < 3; ++j)
-        if (j != k) uf.unite(3 * ends[a][i].from + j, 3 * ends[a][i].to + j, 1, "zarc");
+        if (j != k) uf.unite(3 * ends[a][i].from + j, 3 * ends[a][i].to + j, 1);
     }
   }
+  std::vector<AffineGroup> groups;
+  auto add = [&](AffineGroup& g, int occ, int axis, std::int64_t u, std::int64_t v) {
+    g.elements.push_back(3 * occ + axis);
+    g.uv.push_back({u, v});
+  };
   for (int p = 0; p < mc.n_patches(); ++p) {
     const HalfPatchId hp(PatchId(p), 0);
     auto loop = halfpatch_loop(mc, lay.occ, hp);
@@ -208,39 +147,49 @@ Result<bool> tie_zero_elements(const MotorcycleComplex& mc, const std::vector<st
     if (run_len[0] != 0 && run_len[1] != 0) continue;
     const int normal = dir_axis(halfpatch_normal(mc, hp));
     const std::vector<LoopNode>& ln = *loop;
-    for (const LoopNode& x : ln) uf.unite(3 * ln.front().occurrence + normal, 3 * x.occurrence + normal, 1, "zpatchN");
-    // A zero extent along the axis of runs 1 and 3: runs 0 and 2 stay at constant height.
+    const int n = static_cast<int>(ln.size());
+    // The plane of the patch: affine along its long direction (constant if it has none).
+    const int long_axis =
+        run_len[0] != 0 ? dir_axis(runs[0].dir) : (run_len[1] != 0 ? dir_axis(runs[1].dir) : -1);
+    AffineGroup plane;
+    for (const LoopNode& x : ln)
+      add(plane, x.occurrence, normal, long_axis < 0 ? 0 : lay.quantized[x.occurrence][long_axis],
+          0);
+    groups.push_back(std::move(plane));
+    // A zero extent along the axis of runs 1 and 3: runs 0 and 2 stay straight.
     for (int zero_run = 0; zero_run < 2; ++zero_run) {
       if (run_len[zero_run] != 0) continue;
       const int axis = dir_axis(runs[zero_run].dir);
       for (int long_run : {1 - zero_run, 3 - zero_run}) {
-        int first = -1;
-        const int n = static_cast<int>(ln.size());
+        const int along = dir_axis(runs[long_run].dir);
+        AffineGroup side;
         for (int i = 0; i < n; ++i) {
           // Nodes of a run: its own nodes and the first node of the next run.
-          const bool in_run = ln[i].run == long_run || ln[(i + n - 1) % n].run == long_run;
-          if (!in_run) continue;
-          if (first < 0) first = ln[i].occurrence;
-          uf.unite(3 * first + axis, 3 * ln[i].occurrence + axis, 1, "zpatchSide");
+          if (ln[i].run == long_run || ln[(i + n - 1) % n].run == long_run)
+            add(side, ln[i].occurrence, axis, lay.quantized[ln[i].occurrence][along], 0);
         }
+        groups.push_back(std::move(side));
       }
     }
   }
-  std::vector<int> anchor(6 * static_cast<std::size_t>(mc.n_blocks()), -1);  // per block face
-  for (int n = 0; n < mc.n_nodes(); ++n) {
-    const auto& sectors = mc.nodes[n].sectors;
+  std::vector<int> face(6 * static_cast<std::size_t>(mc.n_blocks()), -1);  // group per block face
+  for (int nd = 0; nd < mc.n_nodes(); ++nd) {
+    const auto& sectors = mc.nodes[nd].sectors;
     for (std::size_t s = 0; s < sectors.size(); ++s) {
-      const int b = sectors[s].block.idx, o = lay.occ.of(NodeId(n), static_cast<int>(s));
+      const int b = sectors[s].block.idx, o = lay.occ.of(NodeId(nd), static_cast<int>(s));
       for (Dir d : sides_of(sectors[s].location)) {
         const int k = dir_axis(d);
         if (lay.qbox_lo[b][k] != lay.qbox_hi[b][k]) continue;
-        int& first = anchor[6 * b + d];
-        if (first < 0) first = o;
-        uf.unite(3 * o + k, 3 * first + k, 1, "zblockFace");
+        int& g = face[6 * b + d];
+        if (g < 0) {
+          g = static_cast<int>(groups.size());
+          groups.emplace_back();
+        }
+        add(groups[g], o, k, lay.quantized[o][(k + 1) % 3], lay.quantized[o][(k + 2) % 3]);
       }
     }
   }
-  return true;
+  return groups;
 }
 
 /// The implication graph of the strict inequalities of the zero arcs over literals (class, sign)
@@ -307,18 +256,23 @@ bool ImplicationGraph::rank(std::vector<int>& f, std::vector<int>& cycle) const 
 std::string describe_arc(const MotorcycleComplex& mc, int a) {
   const Arc& arc = mc.arcs[a];
   std::string s = "arc " + std::to_string(a);
-  if (arc.singular) s += " (singular)";
-  else if (arc.feature) s += " (feature)";
-  else if (arc.boundary) s += " (boundary)";
-  return s + " from node " + std::to_string(arc.from.idx) + " to node " + std::to_string(arc.to.idx);
+  if (arc.singular)
+    s += " (singular)";
+  else if (arc.feature)
+    s += " (feature)";
+  else if (arc.boundary)
+    s += " (boundary)";
+  return s + " from node " + std::to_string(arc.from.idx) + " to node " +
+         std::to_string(arc.to.idx);
 }
 
-/// Dhat per element (integer) from the zero arcs; fails naming the arcs of a cycle.
-Result<std::vector<std::int64_t>> displacements(const MotorcycleComplex& mc,
-                                                const std::vector<std::int64_t>& length,
-                                                const std::vector<std::vector<WedgeEnds>>& ends,
-                                                ParityUnionFind& uf, int n_elements,
-                                                CollapsePlan& plan) {
+/// Dhat per element from the zero arcs with every group tied to one value; fails naming the arcs
+/// of a cycle.
+Result<std::vector<Rational>> displacements(const MotorcycleComplex& mc,
+                                            const std::vector<std::int64_t>& length,
+                                            const std::vector<std::vector<WedgeEnds>>& ends,
+                                            ParityUnionFind& uf, int n_elements,
+                                            CollapsePlan& plan) {
   std::vector<int> cls(n_elements, -1);
   int n_classes = 0;
   std::vector<int> roots;
@@ -346,13 +300,16 @@ Result<std::vector<std::int64_t>> displacements(const MotorcycleComplex& mc,
       const int k = dir_axis(d), s = dir_sign(d);
       const int w = lit(3 * ends[a][i].from + k, s), u = lit(3 * ends[a][i].to + k, s);
       if (w == u) {
+        const int ef = 3 * ends[a][i].from + k, et = 3 * ends[a][i].to + k;
+        const std::string held =
+            w == g.zero() ? "both of its ends are held across its direction, node " +
+                                std::to_string(arc.from.idx) + " by " + uf.why(ef) + ", node " +
+                                std::to_string(arc.to.idx) + " by " + uf.why(et) +
+                                " (directly or through zero patches and blocks)"
+                          : std::string("its ends are tied to one plane");
         return make_error(ErrorCode::StageFailed,
-                          "blockwise: zero " + describe_arc(mc, a) + " cannot be collapsed: " +
-                              (w == g.zero()
-                                   ? "both of its ends are held on critical planes or lines "
-                                     "across its direction"
-                                   : "its ends are tied to one plane") +
-                              "; raise its lower bound to 1 [from: " + uf.path_to_pin(3 * ends[a][i].from + k) + "] [to: " + uf.path_to_pin(3 * ends[a][i].to + k) + "]",
+                          "blockwise: zero " + describe_arc(mc, a) +
+                              " cannot be collapsed: " + held + "; raise its lower bound to 1",
                           {a});
       }
       g.less(w, u, a);
@@ -361,12 +318,13 @@ Result<std::vector<std::int64_t>> displacements(const MotorcycleComplex& mc,
   std::vector<int> f, cycle;
   if (!g.rank(f, cycle)) {
     std::string what = describe_arc(mc, cycle.front());
-    for (std::size_t i = 1; i < cycle.size() && i < 8; ++i) what += ", " + describe_arc(mc, cycle[i]);
+    for (std::size_t i = 1; i < cycle.size() && i < 8; ++i)
+      what += ", " + describe_arc(mc, cycle[i]);
     if (cycle.size() > 8) what += ", ... (" + std::to_string(cycle.size()) + " arcs)";
     return make_error(ErrorCode::StageFailed,
                       "blockwise: zero arcs cannot be collapsed, they close a cycle of strict "
-                      "order between tied planes or critical entities: " + what +
-                          "; raise one of their lower bounds to 1",
+                      "order between tied planes or critical entities: " +
+                          what + "; raise one of their lower bounds to 1",
                       cycle);
   }
   std::vector<std::int64_t> val(n_classes, 0);
@@ -374,11 +332,11 @@ Result<std::vector<std::int64_t>> displacements(const MotorcycleComplex& mc,
     val[c] = f[2 * c] - f[2 * c + 1];
     plan.moved_sheets += val[c] != 0 ? 1 : 0;
   }
-  std::vector<std::int64_t> d(n_elements, 0);
+  std::vector<Rational> d(n_elements, Rational(0));
   for (int x = 0; x < n_elements; ++x) {
     int p = 1;
     const int r = uf.find(x, p);
-    if (!uf.zero(r)) d[x] = p * val[cls[r]];
+    if (!uf.zero(r)) d[x] = Rational(p * val[cls[r]]);
   }
   return d;
 }
@@ -474,7 +432,7 @@ void Layout::set_epsilon(const Rational& e) {
   epsilon = e;
   position.resize(quantized.size());
   for (std::size_t o = 0; o < quantized.size(); ++o)
-    for (int k = 0; k < 3; ++k) position[o][k] = Rational(quantized[o][k]) + e * Rational(dhat[o][k]);
+    for (int k = 0; k < 3; ++k) position[o][k] = Rational(quantized[o][k]) + e * dhat[o][k];
 }
 
 Result<Layout> plan_layout(const MotorcycleComplex& mc, const std::vector<std::int64_t>& length) {
@@ -493,19 +451,37 @@ Result<Layout> plan_layout(const MotorcycleComplex& mc, const std::vector<std::i
   const int n_el = 3 * lay.occ.count();
   ParityUnionFind uf(n_el);
   pin_and_link(mc, lay.occ, *ends, uf);
-  auto tied = tie_zero_elements(mc, length, lay, *ends, uf);
-  if (!tied) return tied.error();
-  auto d = displacements(mc, length, *ends, uf, n_el, lay.plan);
-  if (!d) return d.error();
-  std::int64_t max_abs = 0;
+  auto groups = zero_elements(mc, length, lay, *ends, uf);
+  if (!groups) return groups.error();
+  // First the plan with every group tied to one value (plain difference constraints); if that
+  // has no solution, the affine plan (tilted strips and slabs).
+  ParityUnionFind tied = uf;
+  for (const AffineGroup& g : *groups)
+    for (int e : g.elements) tied.unite(g.elements.front(), e, 1);
+  auto d = displacements(mc, length, *ends, tied, n_el, lay.plan);
+  if (!d) {
+    auto affine = detail::affine_displacements(mc, length, *ends, *groups, uf, n_el);
+    if (!affine) {
+      Error e = d.error();
+      e.message += " (" + affine.error().message + ")";
+      return e;
+    }
+    lay.plan.affine = true;
+    d = std::move(affine);
+  }
+  Rational max_abs(0);
   lay.dhat.resize(lay.occ.count());
   for (int o = 0; o < lay.occ.count(); ++o) {
     for (int k = 0; k < 3; ++k) {
       lay.dhat[o][k] = (*d)[3 * o + k];
-      max_abs = std::max<std::int64_t>(max_abs, std::abs(lay.dhat[o][k]));
+      const Rational a = abs(lay.dhat[o][k]);
+      if (a > max_abs) max_abs = a;
+      if (sgn(lay.dhat[o][k]) != 0) ++lay.plan.moved_elements;
     }
   }
-  lay.plan.denominator = 2 * max_abs + 2;  // |D| <= max / (2 max + 2) < 1/2
+  // |D| <= max / (2 max + 2) < 1/2 with an integer denominator.
+  const mpz_class ceil_max = (max_abs.get_num() + max_abs.get_den() - 1) / max_abs.get_den();
+  lay.plan.denominator = static_cast<std::int64_t>(2 * ceil_max.get_si() + 2);
   lay.set_epsilon(Rational(1, lay.plan.denominator));
   return lay;
 }

@@ -30,8 +30,8 @@ int find_sector(const MotorcycleComplex& mc, NodeId n, BlockId b, const Vec3Q& p
 struct LoopNode {
   NodeId node;
   int occurrence = -1;
-  int run = -1;     // side of the rectangle (0..3, PatchSide order) the node starts
-  Vec3Q position;   // in the block chart (seamless)
+  int run = -1;    // side of the rectangle (0..3, PatchSide order) the node starts
+  Vec3Q position;  // in the block chart (seamless)
 };
 /// The boundary loop of half-patch hp (counter-clockwise around its outward normal), starting at
 /// the first corner; fails if the patch is not a rectangle of 4 runs or a node has no sector.
@@ -41,10 +41,10 @@ Result<std::vector<LoopNode>> halfpatch_loop(const MotorcycleComplex& mc, const 
 /// The layout: per occurrence X = Q + epsilon * Dhat in the chart of its block.
 struct Layout {
   Occurrences occ;
-  std::vector<Vec3i> quantized;  // Q, integer
-  std::vector<Vec3i> dhat;       // D / epsilon, integer
-  Rational epsilon;              // 0 < epsilon, |epsilon * Dhat| < 1/2
-  std::vector<Vec3Q> position;   // X = Q + epsilon * Dhat
+  std::vector<Vec3i> quantized;         // Q, integer
+  std::vector<Vec3Q> dhat;              // D / epsilon
+  Rational epsilon;                     // 0 < epsilon, |epsilon * Dhat| < 1/2
+  std::vector<Vec3Q> position;          // X = Q + epsilon * Dhat
   std::vector<Vec3i> qbox_lo, qbox_hi;  // per block: its box under the quantization
   CollapsePlan plan;
   void set_epsilon(const Rational& e);
