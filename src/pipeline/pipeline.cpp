@@ -214,6 +214,7 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
     auto q = quantize(c->mc, qo);
     if (!q) return q.error();
     r.quantization = std::move(q).value();
+    r.first_quantized_hexes = r.quantization->hexes;
     r.quantization_check = check_quantization(c->mc, r.quantization->length);
     clock.done("quantize", count_line("hexes", r.quantization->hexes) + ", " +
                                (r.quantization_check.valid ? "valid" : "INVALID"));

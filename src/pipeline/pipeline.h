@@ -82,6 +82,8 @@ struct PipelineResult {
   int blocks = 0, patches = 0, arcs = 0, nodes = 0;
   // Quantization (qgp only).
   std::optional<Quantization> quantization;
+  /// Hexes of the pipeline's own quantization (before a re-quantization for the blockwise map).
+  std::int64_t first_quantized_hexes = -1;
   QuantizationCheck quantization_check;
   int path_constraints = 0;
   // Integer-grid map (igm.map lives on the traced mesh for qgp, on the input mesh for rounding,
