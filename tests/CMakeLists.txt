@@ -44,5 +44,5 @@ hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/te
   igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp DEPS hexquant::igm)
 hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
   pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)
-hexquant_add_test(blockwise SOURCES blockwise/test_blockwise.cpp
-  DEPS hexquant::blockwise hexquant::trace hexquant::generate hexquant::quantize hexquant::seamless)
+hexquant_add_test(blockwise SOURCES blockwise/test_blockwise.cpp blockwise/test_blockwise_pipeline.cpp
+  DEPS hexquant::blockwise hexquant::pipeline hexquant::trace hexquant::generate hexquant::quantize hexquant::seamless)
