@@ -128,9 +128,9 @@ Result<BlockCone> build_block_cone(const MotorcycleComplex& mc, const Layout& la
     if (s >= 0) corners.push_back(lay.position[lay.occ.of(bn.node, s)]);
   }
   if (corners.size() != 8) {
-    return make_error(ErrorCode::StageFailed, "blockwise: block " + std::to_string(b.idx) +
-                                                  " has " + std::to_string(corners.size()) +
-                                                  " corner nodes, not 8",
+    return make_error(ErrorCode::StageFailed,
+                      "blockwise: block " + std::to_string(b.idx) + " has " +
+                          std::to_string(corners.size()) + " corner nodes, not 8",
                       {b.idx});
   }
   const Vec3Q cb_img = average(corners);
@@ -167,11 +167,25 @@ Result<BlockCone> build_block_cone(const MotorcycleComplex& mc, const Layout& la
           std::swap(img[2], img[3]);
         }
         if (orient3d(img[0], img[1], img[2], img[3]) != Sign::Positive) {
-          return make_error(ErrorCode::CheckFailed,
-                            "blockwise: the layout image of a cone cell of block " +
-                                std::to_string(b.idx) + " at patch " +
-                                std::to_string(hp.patch().idx) + " is not positive",
-                            {b.idx});
+          auto at = [&](const LoopNode& x) {
+            const Vec3i& qx = lay.quantized[x.occurrence];
+            const Vec3Q& dx = lay.dhat[x.occurrence];
+            return "node " + std::to_string(x.node.idx) + " run " + std::to_string(x.run) + " Q (" +
+                   std::to_string(qx[0]) + "," + std::to_string(qx[1]) + "," +
+                   std::to_string(qx[2]) + ") Dhat (" + dx[0].get_str() + "," + dx[1].get_str() +
+                   "," + dx[2].get_str() + ")";
+          };
+          return make_error(
+              ErrorCode::CheckFailed,
+              "blockwise: the layout image of a cone cell of block " + std::to_string(b.idx) +
+                  " at patch " + std::to_string(hp.patch().idx) + " is not positive (" + at(p) +
+                  "; " + at(q) + "; block box " + std::to_string(lay.qbox_lo[b.idx][0]) + "," +
+                  std::to_string(lay.qbox_lo[b.idx][1]) + "," +
+                  std::to_string(lay.qbox_lo[b.idx][2]) + " .. " +
+                  std::to_string(lay.qbox_hi[b.idx][0]) + "," +
+                  std::to_string(lay.qbox_hi[b.idx][1]) + "," +
+                  std::to_string(lay.qbox_hi[b.idx][2]) + ")",
+              {b.idx});
         }
         cell.map = affine_through(cell.src, img);
         for (int j = 0; j < 4; ++j) {
