@@ -22,7 +22,8 @@ endfunction()
 
 hexquant_add_test(core SOURCES core/test_rational.cpp core/test_octahedral.cpp
   core/test_predicates.cpp DEPS hexquant::core)
-hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp DEPS hexquant::io hexquant::param)
+hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp io/test_hex_mesh_io.cpp
+  io/test_decimal_tokens.cpp DEPS hexquant::io hexquant::param)
 hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
   DEPS hexquant::param)
 hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
@@ -32,7 +33,9 @@ hexquant_add_test(mc SOURCES mc/test_mc_synthetic.cpp mc/test_mc_validator.cpp m
   mc/test_mc_cli.cpp mc/synthetic.cpp mc/mc_invariants.cpp DEPS hexquant::mc hexquant::io)
 hexquant_add_test(extract SOURCES extract/test_extract.cpp extract/test_quality.cpp
   extract/test_writers.cpp extract/test_extract_data.cpp extract/igm_builders.cpp
-  extract/mesh_readers.cpp DEPS hexquant::extract hexquant::param)
+  extract/mesh_readers.cpp extract/test_raster.cpp extract/mesh_compare.cpp
+  extract/test_checks.cpp extract/reference_checks.cpp
+  DEPS hexquant::extract hexquant::param)
 hexquant_add_test(seamless SOURCES seamless/synthetic.cpp seamless/test_check.cpp
   seamless/test_sanitize.cpp seamless/test_cli_sanitize.cpp seamless/test_cli_auto_sanitize.cpp
   seamless/test_auto_sanitize_datasets.cpp DEPS hexquant::seamless hexquant::generate)
@@ -40,8 +43,9 @@ hexquant_add_test(trace SOURCES trace/test_trace.cpp trace/fixtures.cpp trace/te
   trace/test_mc_trace_cli.cpp DEPS hexquant::trace hexquant::generate hexquant::quantize hexquant::io)
 hexquant_add_test(quantize SOURCES quantize/test_integer_program.cpp quantize/test_quantize.cpp
   DEPS hexquant::quantize hexquant::generate)
+hexquant_add_test(untangle SOURCES untangle/test_untangle.cpp DEPS hexquant::untangle hexquant::core)
 hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/test_elimination.cpp
-  igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp DEPS hexquant::igm)
+  igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp igm/test_single_cube.cpp DEPS hexquant::igm)
 hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
   pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)
 hexquant_add_test(blockwise SOURCES blockwise/test_blockwise.cpp blockwise/test_blockwise_pipeline.cpp
