@@ -52,6 +52,11 @@ add_executable(bench_optimize bench_optimize.cpp)
 target_link_libraries(bench_optimize PRIVATE hexquant::pipeline hexquant::optimize
   nlohmann_json::nlohmann_json hexquant_flags)
 target_compile_definitions(bench_optimize PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# bench_blockwise: blockwise vs global integer-grid map at s = 0 (dataset + stress corpus).
+add_executable(bench_blockwise bench_blockwise.cpp)
+target_link_libraries(bench_blockwise PRIVATE hexquant::blockwise hexquant::pipeline
+  hexquant::generate nlohmann_json::nlohmann_json hexquant_flags)
+target_compile_definitions(bench_blockwise PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # bench_scale: every stage's growth over refine levels and hex counts (issue 17).
 add_executable(bench_scale bench_scale.cpp)
 target_link_libraries(bench_scale PRIVATE hexquant::pipeline hexquant::generate TBB::tbb hexquant_flags)

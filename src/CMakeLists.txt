@@ -38,9 +38,12 @@ hexquant_add_stage(render SOURCES render/render.cpp render/canvas.cpp render/cam
 hexquant_add_stage(optimize SOURCES optimize/hex_validity.cpp optimize/topology.cpp
   optimize/surface.cpp optimize/geometry.cpp optimize/optimize.cpp
   DEPS hexquant::extract hexquant::untangle Eigen3::Eigen TBB::tbb)
+hexquant_add_stage(blockwise SOURCES blockwise/blockwise.cpp blockwise/layout.cpp
+  blockwise/layout_check.cpp blockwise/layout_loop.cpp blockwise/layout_lp.cpp blockwise/cone.cpp blockwise/clip.cpp
+  blockwise/overlay.cpp blockwise/selective.cpp blockwise/round.cpp blockwise/assemble.cpp DEPS hexquant::mc hexquant::igm PkgConfig::CBC)
 hexquant_add_stage(pipeline SOURCES pipeline/pipeline.cpp pipeline/requantize.cpp
   DEPS hexquant::seamless hexquant::trace hexquant::mc hexquant::quantize hexquant::igm
-  hexquant::extract hexquant::hexmesh hexquant::optimize)
+  hexquant::extract hexquant::hexmesh hexquant::optimize hexquant::blockwise)
 
 
 # The command-line interface: one cmd_<name>.cpp per command.
@@ -52,12 +55,12 @@ list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_sanitize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_trace.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_quantize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_igm.cpp)
-list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp)
+list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_mesh.cpp cli/blockwise_report.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_requantize.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_render.cpp)
 list(APPEND HEXQUANT_CLI_SOURCES cli/cmd_optimize.cpp cli/optimize_report.cpp)
 hexquant_add_stage(cli SOURCES ${HEXQUANT_CLI_SOURCES}
   DEPS hexquant::param hexquant::generate hexquant::seamless hexquant::trace hexquant::mc
   hexquant::extract hexquant::quantize hexquant::igm hexquant::pipeline hexquant::hexmesh
-  hexquant::render hexquant::optimize
+  hexquant::render hexquant::optimize hexquant::blockwise
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -60,3 +60,5 @@ hexquant_add_test(render SOURCES render/test_render.cpp render/test_render_cli.c
 hexquant_add_test(optimize SOURCES optimize/test_validity.cpp optimize/test_optimize.cpp
   optimize/fixtures.cpp optimize/test_optimize_data.cpp
   DEPS hexquant::optimize hexquant::generate hexquant::pipeline)
+hexquant_add_test(blockwise SOURCES blockwise/test_blockwise.cpp blockwise/test_blockwise_pipeline.cpp
+  DEPS hexquant::blockwise hexquant::pipeline hexquant::trace hexquant::generate hexquant::quantize hexquant::seamless)

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "cli/blockwise_report.h"
 #include "cli/common.h"
 #include "cli/extract_report.h"
 #include "cli/igm_report.h"
@@ -21,7 +22,7 @@ struct MeshCliOptions {
   double hexes = 0, scale = -1;  // scale < 0: not given (1)
   bool coarsest = false;
   double coarsest_max = 20000;
-  std::string range = "integer", quantizer = "qgp";
+  std::string range = "integer", quantizer = "qgp", igm_method = "auto";
   bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
   bool require_positive = false, no_optimize = false;
   double time_limit = 300, hausdorff_accuracy = 0.01;
@@ -115,6 +116,7 @@ int run_mesh(const MeshCliOptions& o) {
   po.optimize = !o.no_optimize;
   po.hex_check.hausdorff_accuracy = o.hausdorff_accuracy;
   po.optimization.hausdorff_accuracy = o.hausdorff_accuracy;
+  po.igm_method = parse_igm_method(o.igm_method);
   po.logger = log;
   Json coarsest = nullptr;
   auto r = o.coarsest ? run_coarsest(*pm, po, o.coarsest_max, log, coarsest)
@@ -215,8 +217,11 @@ int run_mesh(const MeshCliOptions& o) {
     g["min_det"] = ir.min_det;
     g["mean_det"] = ir.mean_det;
     g["stiffening_iterations"] = ir.stiffening_iterations;
+    // The global map's own report (untangling, refinement, step seconds; its "method" is the
+    // global solver's) and then the pipeline's choice: "global" or "blockwise".
     const Json method = igm_method_json(ir);
-    for (const auto& [k, v] : method.items()) g[k] = v;
+    for (const auto& [k, v] : method.items()) g[k == "method" ? "global_method" : k] = v;
+    add_igm_method_json(*r, g);
     j["igm"] = g;
   }
   if (r->optimize_report) {
@@ -287,6 +292,11 @@ void register_mesh(CLI::App& app, Commands& commands) {
                   "qgp: guaranteed-valid quantization (default); rounding: the classical "
                   "incremental rounding baseline")
       ->check(CLI::IsMember({"qgp", "rounding"}));
+  cmd->add_option("--igm-method", o->igm_method,
+                  "Integer-grid map: global (path constraints + injectivity repair), blockwise "
+                  "(collapse + cube maps, injective by construction; needs arc lengths >= 0) or "
+                  "auto (global, blockwise if that fails; default)")
+      ->check(CLI::IsMember({"auto", "global", "blockwise"}));
   cmd->add_flag("--walls-from-input", o->walls_from_input,
                 "Build the motorcycle complex from the input's wall section instead of tracing");
   cmd->add_flag("--no-sanitize", o->no_sanitize,
