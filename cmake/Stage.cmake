@@ -11,6 +11,11 @@ if(HEXQUANT_ASAN)
   target_compile_options(hexquant_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(hexquant_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(HEXQUANT_LIBFUZZER)  # coverage for libFuzzer in all project code, plus ASan/UBSan
+  target_compile_options(hexquant_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer)
+  target_link_options(hexquant_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 # hexquant_add_stage(<name> SOURCES ... DEPS ...): one static library per src/<name> folder,
 # exported as hexquant::<name>. Headers are included as "<name>/<file>.h".

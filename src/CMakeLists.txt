@@ -3,7 +3,8 @@ hexquant_add_stage(core
   SOURCES core/rational.cpp core/octahedral.cpp core/predicates.cpp core/error.cpp core/log.cpp
   DEPS PkgConfig::GMPXX)
 hexquant_add_stage(mesh SOURCES mesh/tet_mesh.cpp DEPS hexquant::core)
-hexquant_add_stage(io SOURCES io/hexex.cpp io/hex_mesh_io.cpp io/hex_mesh_write.cpp DEPS hexquant::core)
+hexquant_add_stage(io SOURCES io/hexex.cpp io/hex_mesh_io.cpp io/hex_mesh_write.cpp io/files.cpp
+  DEPS hexquant::core)
 hexquant_add_stage(param SOURCES param/param_mesh.cpp param/analysis.cpp
   DEPS hexquant::mesh hexquant::io)
 hexquant_add_stage(generate SOURCES generate/builder.cpp generate/shapes.cpp generate/polycube.cpp

@@ -22,10 +22,11 @@ endfunction()
 
 hexquant_add_test(core SOURCES core/test_rational.cpp core/test_octahedral.cpp
   core/test_predicates.cpp DEPS hexquant::core)
-hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp io/test_hex_mesh_io.cpp DEPS hexquant::io hexquant::param)
+hexquant_add_test(io SOURCES io/test_hexex.cpp io/test_malformed.cpp io/test_hex_mesh_io.cpp
+  io/test_files.cpp DEPS hexquant::io hexquant::param)
 hexquant_add_test(param SOURCES param/test_tet_mesh.cpp param/test_analysis.cpp param/test_datasets.cpp
   DEPS hexquant::param)
-hexquant_add_test(cli SOURCES cli/test_cli_info.cpp DEPS hexquant::core)
+hexquant_add_test(cli SOURCES cli/test_cli_info.cpp cli/test_cli_hardening.cpp DEPS hexquant::core)
 hexquant_add_test(generate SOURCES generate/test_generate.cpp generate/test_refine.cpp
   generate/test_generate_cli.cpp generate/generate_checks.cpp DEPS hexquant::generate)
 hexquant_add_test(mc SOURCES mc/test_mc_synthetic.cpp mc/test_mc_validator.cpp mc/test_mc_datasets.cpp
@@ -45,3 +46,26 @@ hexquant_add_test(igm SOURCES igm/fixtures.cpp igm/test_igm_synthetic.cpp igm/te
   igm/test_constraints_io.cpp igm/test_check.cpp igm/test_igm_datasets.cpp igm/test_igm_cli.cpp igm/test_injectivity.cpp igm/test_cut_mesh.cpp igm/test_single_cube.cpp DEPS hexquant::igm)
 hexquant_add_test(pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_pipeline_data.cpp
   pipeline/test_mesh_cli.cpp DEPS hexquant::pipeline hexquant::generate)
+
+# The CLI fuzzing harness (tests/fuzz, README "Fuzzing"): mutated .hexex files through info, mesh
+# and quantize with a timeout and a memory limit; a short run is part of the suite. ASan reserves
+# terabytes of address space, so the memory limit (RLIMIT_AS) is off in sanitizer builds.
+add_executable(hexquant_fuzz fuzz/hexquant_fuzz.cpp fuzz/mutator.cpp)
+target_include_directories(hexquant_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hexquant_fuzz PRIVATE nlohmann_json::nlohmann_json hexquant_flags)
+add_dependencies(hexquant_fuzz hexquant)
+if(HEXQUANT_ASAN OR HEXQUANT_LIBFUZZER)
+  set(HEXQUANT_FUZZ_LIMITS --mem 0 --timeout 300)
+else()
+  set(HEXQUANT_FUZZ_LIMITS --mem 4096 --timeout 60)
+endif()
+add_test(NAME fuzz.cli_short COMMAND hexquant_fuzz --hexquant $<TARGET_FILE:hexquant> --count 300
+  --seed 1 --data ${PROJECT_SOURCE_DIR}/../shared/data ${HEXQUANT_FUZZ_LIMITS})
+set_tests_properties(fuzz.cli_short PROPERTIES LABELS "fuzz;cli" TIMEOUT 1800)
+
+# libFuzzer target for the .hexex reader (-DHEXQUANT_LIBFUZZER=ON with clang, off by default).
+if(HEXQUANT_LIBFUZZER)
+  add_executable(fuzz_hexex_reader fuzz/fuzz_hexex_reader.cpp)
+  target_link_libraries(fuzz_hexex_reader PRIVATE hexquant::param hexquant_flags)
+  target_link_options(fuzz_hexex_reader PRIVATE -fsanitize=fuzzer)
+endif()

@@ -8,13 +8,13 @@ namespace hexquant::cli {
 /// Exit codes shared by all commands.
 enum ExitCode : int {
   kOk = 0,
-  kCheckFailed = 1,      // the command ran, but its result or input failed a check
-  kMalformedInput = 2,   // syntax errors in an input file (file:line: reason)
-  kInvalidInput = 3,     // semantically invalid input (non-manifold, non-seamless, inverted, ...)
-  kSanitizeFailed = 4,   // the map could not be made exactly seamless
-  kStageFailed = 5,      // a stage could not produce a result
-  kIoError = 6,          // cannot read or write a file
-  kUsage = 64,           // bad command-line arguments
+  kCheckFailed = 1,     // the command ran, but its result or input failed a check
+  kMalformedInput = 2,  // syntax errors in an input file (file:line: reason)
+  kInvalidInput = 3,    // semantically invalid input (non-manifold, non-seamless, inverted, ...)
+  kSanitizeFailed = 4,  // the map could not be made exactly seamless
+  kStageFailed = 5,     // a stage could not produce a result
+  kIoError = 6,         // cannot read or write a file
+  kUsage = 64,          // bad command-line arguments
 };
 
 int run(int argc, char** argv);

@@ -5,6 +5,7 @@
 #include "cli/common.h"
 #include "cli/extract_report.h"
 #include "extract/extract.h"
+#include "io/files.h"
 
 namespace hexquant::cli {
 namespace {
@@ -21,10 +22,12 @@ int run_extract(const ExtractCliOptions& o) {
   Stopwatch total, sw;
   const Logger log = o.common.logger();
   Json stage = Json::object();
+  if (int rc = check_output_names({o.input}, {o.output}, o.force, o.common)) return rc;
   auto format = hex_format_for(o.output);
   if (!format) return report_error(format.error(), o.common);
+  OutputTransaction outputs;  // committed after the report is built
 
-  auto pm = load_param_mesh(o.input);
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   stage["read"] = sw.seconds();
   log.info("read " + o.input + ": " + std::to_string(pm->mesh.n_tets()) + " tets in " +
@@ -52,8 +55,8 @@ int run_extract(const ExtractCliOptions& o) {
   co.hausdorff_samples = o.hausdorff_samples;
   const HexMeshReport rep = check_hex_mesh(ex->mesh, ref, co);
   stage["check"] = sw.seconds();
-  log.info(std::string("checks: ") + (rep.valid_mesh ? "valid" : "INVALID") + ", min scaled Jacobian " +
-           std::to_string(rep.quality.min_sj) + " in " +
+  log.info(std::string("checks: ") + (rep.valid_mesh ? "valid" : "INVALID") +
+           ", min scaled Jacobian " + std::to_string(rep.quality.min_sj) + " in " +
            std::to_string(stage["check"].get<double>()) + " s");
   sw.reset();
 
@@ -72,6 +75,7 @@ int run_extract(const ExtractCliOptions& o) {
   j["ok"] = pass;
   j["stage_seconds"] = stage;
   j["seconds"] = total.seconds();
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
   if (o.common.json) {
     print_json(j);
   } else {
@@ -104,9 +108,7 @@ void register_extract(CLI::App& app, Commands& commands) {
       "given too), a histogram, the structural checks and what was skipped. Exit code 0 only if "
       "every check passed; 1 otherwise (then nothing is written unless --force); 3 if the input "
       "is not an integer-grid map (unless --force)");
-  cmd->add_option("IGM", o->input, "Input .hexex integer-grid map")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("IGM", o->input, "Input .hexex integer-grid map")->required();
   cmd->add_option("-o,--output", o->output,
                   "Output hex mesh; the format follows the extension: .mesh (MEDIT, hex-only, "
                   "opens in HexaLab/Gmsh), .vtk (VTK legacy ASCII), .ovm (OpenVolumeMesh ASCII)")

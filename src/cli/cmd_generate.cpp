@@ -5,6 +5,7 @@
 
 #include "cli/common.h"
 #include "generate/generate.h"
+#include "io/files.h"
 
 namespace hexquant::cli {
 namespace {
@@ -54,7 +55,8 @@ std::string mismatch(const GeneratedShape& g, const ParamAnalysis& pa) {
     (pa.edges[e].boundary ? boundary : interior)[pa.edges[e].quarter_turns]++;
   const ExpectedStructure& e = g.expected;
   auto differs = [](const char* what, long long got, long long want) {
-    return std::string(what) + " " + std::to_string(got) + " (expected " + std::to_string(want) + ")";
+    return std::string(what) + " " + std::to_string(got) + " (expected " + std::to_string(want) +
+           ")";
   };
   if (pa.inverted_tets || pa.degenerate_tets || pa.inverted_3d_tets || pa.degenerate_3d_tets)
     return "inverted or degenerate tets";
@@ -118,16 +120,19 @@ int run_generate(GenerateCliOptions& o) {
     const ParamAnalysis pa = analyze(pm);
     const std::string bad = mismatch(s, pa);
     if (!bad.empty()) {
-      return report_error(make_error(ErrorCode::CheckFailed,
-                                     "generate " + s.name + ": the analysis disagrees with the "
-                                                            "construction: " + bad),
-                          o.common);
+      return report_error(
+          make_error(ErrorCode::CheckFailed, "generate " + s.name +
+                                                 ": the analysis disagrees with the "
+                                                 "construction: " +
+                                                 bad),
+          o.common);
     }
     check["analysis_agrees"] = true;
     check["non_identity_transitions"] = pa.non_identity_transitions();
   }
   HexexWriteOptions w;
   w.exact = !o.doubles;
+  OutputTransaction outputs;  // committed after the report is built
   auto written = write_hexex(o.output, to_hexex(std::move(pm)), w);  // pm.chart is gone now
   if (!written) return report_error(written.error(), o.common);
 
@@ -149,16 +154,18 @@ int run_generate(GenerateCliOptions& o) {
   j["expected"] = expected_json(s.expected);
   j["check"] = o.no_check ? Json(nullptr) : check;
   j["seconds"] = total.seconds();
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
   if (o.common.json) {
     print_json(j);
   } else {
-    std::printf("%s -> %s\n", s.name.c_str(), o.output.c_str());
-    std::printf("  %-28s %d\n", "vertices", pm.mesh.n_vertices());
-    std::printf("  %-28s %d\n", "tets", pm.mesh.n_tets());
-    std::printf("  %-28s %s\n", "walls", j["walls"].dump().c_str());
-    for (auto& [k, v] : j["expected"].items()) std::printf("  %-28s %s\n", k.c_str(), v.dump().c_str());
-    std::printf("  %-28s %s\n", "analysis agrees", o.no_check ? "not checked" : "yes");
-    std::printf("  %-28s %.3f\n", "seconds", j["seconds"].get<double>());
+    out_printf("%s -> %s\n", s.name.c_str(), o.output.c_str());
+    out_printf("  %-28s %d\n", "vertices", pm.mesh.n_vertices());
+    out_printf("  %-28s %d\n", "tets", pm.mesh.n_tets());
+    out_printf("  %-28s %s\n", "walls", j["walls"].dump().c_str());
+    for (auto& [k, v] : j["expected"].items())
+      out_printf("  %-28s %s\n", k.c_str(), v.dump().c_str());
+    out_printf("  %-28s %s\n", "analysis agrees", o.no_check ? "not checked" : "yes");
+    out_printf("  %-28s %.3f\n", "seconds", j["seconds"].get<double>());
   }
   return kOk;
 }
@@ -189,8 +196,7 @@ void register_generate(CLI::App& app, Commands& commands) {
       "polycube: integer boxes \"x0,y0,z0,x1,y1,z1;...\" whose union must be a face-connected "
       "manifold solid");
   auto* random = cmd->add_option(
-      "--random", o->random,
-      "polycube: draw N random boxes (from --seed) forming a manifold ball");
+      "--random", o->random, "polycube: draw N random boxes (from --seed) forming a manifold ball");
   cmd->add_option("--seed", o->seed, "Seed of the random polycube and of --jitter")
       ->capture_default_str();
   auto* segments = cmd->add_option("--segments", o->segments,
@@ -200,9 +206,10 @@ void register_generate(CLI::App& app, Commands& commands) {
       "--scramble", o->scramble,
       "Re-express every tet in a random chart (rotation of the cube group + rational translation) "
       "drawn from this seed; the singular structure does not change");
-  cmd->add_option("--jitter", o->jitter,
-                  "Move interior vertices in 3D by up to AMOUNT times their shortest edge (0..0.5); "
-                  "moves that would invert a tet are shrunk or skipped; the map is untouched")
+  cmd->add_option(
+         "--jitter", o->jitter,
+         "Move interior vertices in 3D by up to AMOUNT times their shortest edge (0..0.5); "
+         "moves that would invert a tet are shrunk or skipped; the map is untouched")
       ->capture_default_str();
   cmd->add_flag("--walls", o->walls,
                 "Also write wall facets: box and ring: the boundary; polycube: every face of the "

@@ -5,6 +5,7 @@
 
 #include "cli/common.h"
 #include "igm/igm.h"
+#include "io/files.h"
 #include "io/hexex.h"
 #include "param/param.h"
 #include "pipeline/pipeline.h"
@@ -18,8 +19,8 @@ struct IgmCliOptions {
   std::string range = "integer";
   bool walls_from_input = false;
   double time_limit = 300;
-  double hexes = 0, scale = 0;
-  bool check = false, exact = false;
+  double hexes = 0, scale = -1;  // scale < 0: not given
+  bool check = false, exact = false, force = false, keep_invalid = false;
   int stiffening = -1;
   bool no_barrier = false, improve = false, cg = false;
   bool no_sanitize = false;
@@ -45,12 +46,12 @@ Json check_json(const IgmCheck& c) {
 }
 
 void row(const char* k, const std::string& v) {
-  std::printf("  %-30s %s\n", k, v.c_str());
+  out_printf("  %-30s %s\n", k, v.c_str());
 }
 
 int run_check(const IgmCliOptions& o) {
   Stopwatch sw;
-  auto pm = load_param_mesh(o.input);
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   const ParamAnalysis pa = analyze(*pm);
   const IgmCheck c = check_integer_grid_map(*pm, pa);
@@ -65,7 +66,7 @@ int run_check(const IgmCliOptions& o) {
   if (o.common.json) {
     print_json(j);
   } else {
-    std::printf("%s\n", o.input.c_str());
+    out_printf("%s\n", o.input.c_str());
     for (auto& [k, v] : j["check"].items()) {
       if (k == "valid" || k == "reason") continue;
       row(k.c_str(), v.dump());
@@ -82,20 +83,33 @@ int run_compute(IgmCliOptions o) {
   const Logger log = o.common.logger();
   const bool qgp = o.quantizer == "qgp";
   if (!o.constraints.empty() && !qgp) {
-    return report_error(
-        make_error(ErrorCode::Usage, "--constraints needs --quantizer qgp"), o.common);
+    return report_error(make_error(ErrorCode::Usage, "--constraints needs --quantizer qgp"),
+                        o.common);
   }
-  if (o.constraints.empty() && !(o.hexes > 0) && !(o.scale > 0)) o.scale = 1.0;
+  if (o.scale == 0 && !qgp) {
+    return report_error(
+        make_error(ErrorCode::Usage, "--scale 0 (the coarsest quantization) needs --quantizer qgp"),
+        o.common);
+  }
+  if (int rc = check_output_names({o.input, o.constraints}, {o.output}, o.force, o.common))
+    return rc;
+  if (o.constraints.empty() && !(o.hexes > 0) && o.scale < 0) o.scale = 1.0;
+  OutputTransaction outputs;  // -o, committed after the report is built
   Stopwatch sw;
-  auto pm = load_param_mesh(o.input);
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
+  if (o.scale >= 0) {
+    if (int rc = check_scale_target(o.scale, *pm, o.common)) return rc;
+  }
   Json sanitized;
   ParamAnalysis pa;
-  if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized, &pa); rc != kOk)
-    return rc;
+  if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized, &pa); rc != kOk) return rc;
   if (o.no_sanitize) pa = analyze(*pm);
   const double read_s = sw.seconds();
-  double scale = o.scale > 0 ? o.scale : scale_for_hex_count(o.hexes, pa.parametric_volume);
+  // < 0: the scale of the path-constraint file.
+  double scale = o.scale >= 0  ? o.scale
+                 : o.hexes > 0 ? scale_for_hex_count(o.hexes, pa.parametric_volume)
+                               : -1;
 
   InjectivityOptions inj;
   if (o.stiffening >= 0) inj.stiffening_iterations = o.stiffening;
@@ -110,7 +124,7 @@ int run_compute(IgmCliOptions o) {
     // path constraints, integer-grid map.
     PipelineOptions po;
     po.target_hexes = o.hexes;
-    po.scale = o.scale > 0 ? o.scale : 1.0;
+    po.scale = o.scale >= 0 ? o.scale : 1.0;
     po.range = o.range == "positive"      ? ArcRange::Positive
                : o.range == "nonnegative" ? ArcRange::NonNegative
                                           : ArcRange::Integer;
@@ -139,9 +153,13 @@ int run_compute(IgmCliOptions o) {
   } else if (qgp) {
     auto pcs = read_path_constraints(o.constraints);
     if (!pcs) return report_error(pcs.error(), o.common);
-    if (!(scale > 0)) scale = pcs->scale;
+    if (scale < 0) scale = pcs->scale;
     IgmOptions io;
-    io.scale = scale;
+    // s = 0 (the coarsest quantization): the energy target is the scale the constrained volume
+    // realizes, cbrt(hexes / V), as in the pipeline.
+    io.scale = scale > 0
+                   ? scale
+                   : scale_for_hex_count(static_cast<double>(pcs->hexes), pa.parametric_volume);
     io.injectivity = inj;
     io.logger = log;
     res = compute_integer_grid_map(*pm, pa, *pcs, io);
@@ -157,7 +175,8 @@ int run_compute(IgmCliOptions o) {
   const IgmReport& r = res->report;
 
   double write_s = 0;
-  if (!o.output.empty()) {
+  const bool write = !o.output.empty() && (r.valid_igm || o.keep_invalid);
+  if (write) {
     Stopwatch ws;
     HexexWriteOptions wo;
     wo.exact = o.exact;
@@ -206,11 +225,13 @@ int run_compute(IgmCliOptions o) {
   j["stages"] = stages;
   j["sanitize"] = sanitized;
   j["output"] = o.output;
+  j["written"] = write;
   j["seconds"] = total.seconds();
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
   if (o.common.json) {
     print_json(j);
   } else {
-    std::printf("%s (quantizer %s, scale %.6g)\n", o.input.c_str(), o.quantizer.c_str(), r.scale);
+    out_printf("%s (quantizer %s, scale %.6g)\n", o.input.c_str(), o.quantizer.c_str(), r.scale);
     for (auto& [k, v] : stages.items())
       row(("time " + k).c_str(), std::to_string(v.get<double>()) + " s");
     row("hexes (quantized volume)", std::to_string(r.hexes));
@@ -227,7 +248,8 @@ int run_compute(IgmCliOptions o) {
     row("seconds", std::to_string(j["seconds"].get<double>()));
   }
   if (!r.valid_igm) {
-    log.info("the result is not a valid integer-grid map: " + r.check.reason);
+    log.info("the result is not a valid integer-grid map: " + r.check.reason +
+             (write ? " (written anyway: --keep-invalid)" : " (nothing written)"));
     return kCheckFailed;
   }
   return kOk;
@@ -245,47 +267,52 @@ void register_igm(CLI::App& app, Commands& commands) {
       "--constraints FILE) or by the classical incremental rounding baseline "
       "(--quantizer rounding); or --check a .hexex against "
       "Def. 3. Exit code 1 if the result (or the checked file) is not a valid integer-grid "
-      "map; the map is still written.");
+      "map; the map is then written only with --keep-invalid.");
   cmd->add_option("FILE", o->input,
                   "Input .hexex file (seamless map, sanitized first unless truly seamless; or the "
                   "map to --check, never sanitized)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   cmd->add_flag("--check", o->check,
                 "Only check FILE: Oct transitions with integer translations, boundary and singular "
                 "parameters integral, feature elements on the grid, det J > 0 (all exact)");
   auto* hexes = cmd->add_option("--hexes", o->hexes,
-                                "Target hex count N; the scale is s = cbrt(N / parametric volume)")
-                    ->check(CLI::PositiveNumber);
-  cmd->add_option("--scale", o->scale, "Scale s of the target map s * u (instead of --hexes)")
-      ->check(CLI::PositiveNumber)
+                                "Target hex count N (at most 1e9); the scale is s = cbrt(N / "
+                                "parametric volume)")
+                    ->check(finite_range(0, kMaxHexes, /*lo_open=*/true));
+  cmd->add_option("--scale", o->scale,
+                  "Scale s >= 0 of the target map s * u (instead of --hexes; 0 = the coarsest "
+                  "valid quantization, qgp only)")
+      ->check(finite_range(0, kMaxScale))
       ->excludes(hexes);
   cmd->add_option("--quantizer", o->quantizer,
                   "qgp: quantize the motorcycle complex (or impose the path constraints of "
                   "--constraints); rounding: the baseline (default qgp)")
       ->check(CLI::IsMember({"qgp", "rounding"}));
-  cmd->add_option("--range", o->range,
-                  "qgp: arc length range positive (Z>0), nonnegative (Z>=0) or integer (Z, default)")
+  cmd->add_option(
+         "--range", o->range,
+         "qgp: arc length range positive (Z>0), nonnegative (Z>=0) or integer (Z, default)")
       ->check(CLI::IsMember({"positive", "nonnegative", "integer"}));
   cmd->add_flag("--walls-from-input", o->walls_from_input,
                 "qgp: build the motorcycle complex from the input's walls instead of tracing it");
   cmd->add_option("--time-limit", o->time_limit, "qgp: seconds for the quantization's IQP solves")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(0, kMaxSeconds, /*lo_open=*/true));
   cmd->add_option("--constraints", o->constraints,
                   "Path-constraint file (format: see README, 'hexquant-path-constraints 1'); its "
-                  "scale is used unless --scale/--hexes is given")
-      ->check(CLI::ExistingFile);
+                  "scale is used unless --scale/--hexes is given");
   cmd->add_option("-o,--output", o->output,
                   "Write the integer-grid map here (.hexex); without -o nothing is written");
   cmd->add_flag("--exact", o->exact, "Write exact rational parameters p/q (default: doubles)");
+  cmd->add_flag("--keep-invalid", o->keep_invalid,
+                "Write the map even if it is not a valid integer-grid map (exit code stays 1)");
   cmd->add_option("--stiffening", o->stiffening, "Stiffening iterations (default 30)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 100000));
   cmd->add_flag("--no-barrier", o->no_barrier, "Skip the foldover-free barrier untangling");
   cmd->add_flag("--improve", o->improve, "Run the barrier also when the map is already injective");
   cmd->add_flag("--cg", o->cg,
                 "Rounding: update with conjugate gradients between batches (CoMISo/AlgoHex) "
                 "instead of full re-solves");
   add_no_sanitize(cmd, o->no_sanitize);
+  add_force(cmd, o->force);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return o->check ? run_check(*o) : run_compute(*o); }});
 }

@@ -73,8 +73,8 @@ Json info_json(const ParamMesh& pm, const ParamAnalysis& pa) {
 }
 
 void print_table(const Json& j) {
-  auto row = [](const char* k, const std::string& v) { std::printf("  %-28s %s\n", k, v.c_str()); };
-  std::printf("%s\n", j["file"].get<std::string>().c_str());
+  auto row = [](const char* k, const std::string& v) { out_printf("  %-28s %s\n", k, v.c_str()); };
+  out_printf("%s\n", j["file"].get<std::string>().c_str());
   for (const char* k : {"vertices", "unused_vertices", "tets", "faces", "edges", "boundary_faces",
                         "inverted_tets", "degenerate_tets", "inverted_3d_tets",
                         "degenerate_3d_tets", "non_seamless_faces", "non_identity_transitions",
@@ -90,8 +90,8 @@ void print_table(const Json& j) {
     row((std::string("  ") + side + " singular").c_str(), s.empty() ? "none" : s);
   }
   const Json& f = j["features"];
-  row("features (v/e/f)", f["vertices"].dump() + " / " + f["edges"].dump() + " / " +
-                              f["faces"].dump());
+  row("features (v/e/f)",
+      f["vertices"].dump() + " / " + f["edges"].dump() + " / " + f["faces"].dump());
   row("parametric_volume", std::to_string(j["parametric_volume"].get<double>()));
   row("exactly seamless", j["exact"].get<bool>() ? "yes" : "no");
   row("truly seamless", j["truly_seamless_check"].get<std::string>());
@@ -101,7 +101,7 @@ void print_table(const Json& j) {
 int run_info(const InfoOptions& o) {
   Stopwatch total;
   const Logger log = o.common.logger();
-  auto pm = load_param_mesh(o.input);
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   const double read_s = total.seconds();
   log.verbose("read " + o.input + " in " + std::to_string(read_s) + " s");
@@ -137,10 +137,11 @@ int run_info(const InfoOptions& o) {
 void register_info(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<InfoOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "info", "Read a .hexex file and report its exact structure: counts, transitions, tet "
-              "orientation, singular edges by valence, singular nodes and links, boundary "
-              "alignment, features, walls");
-  cmd->add_option("FILE", o->input, "Input .hexex file")->required()->check(CLI::ExistingFile);
+      "info",
+      "Read a .hexex file and report its exact structure: counts, transitions, tet "
+      "orientation, singular edges by valence, singular nodes and links, boundary "
+      "alignment, features, walls");
+  cmd->add_option("FILE", o->input, "Input .hexex file")->required();
   cmd->add_flag("--check", o->check,
                 "Exit with code 3 unless the input is a valid exact seamless map (no inverted, "
                 "degenerate or non-seamless elements, boundary and singularities aligned)");

@@ -6,6 +6,7 @@
 
 #include "cli/common.h"
 #include "cli/complex_source.h"
+#include "io/files.h"
 #include "mc/mc.h"
 #include "param/param.h"
 #include "trace/trace.h"
@@ -20,6 +21,7 @@ struct McCliOptions {
   bool check = false;
   ComplexCliOptions source;
   bool no_sanitize = false;
+  bool force = false;
 };
 
 Json counts_json(const MotorcycleComplex& mc) {
@@ -73,13 +75,13 @@ Json counts_json(const MotorcycleComplex& mc) {
 }
 
 void print_table(const Json& j) {
-  auto row = [](const char* k, const std::string& v) { std::printf("  %-26s %s\n", k, v.c_str()); };
+  auto row = [](const char* k, const std::string& v) { out_printf("  %-26s %s\n", k, v.c_str()); };
   auto kinds = [&](const Json& o) {
     std::string s;
     for (auto& [k, v] : o.items()) s += (s.empty() ? "" : ", ") + v.dump() + " " + k;
     return s;
   };
-  std::printf("%s\n", j["file"].get<std::string>().c_str());
+  out_printf("%s\n", j["file"].get<std::string>().c_str());
   if (j["traced"].get<bool>()) {
     const Json& t = j["trace"];
     const Json& sp = j["splits"];
@@ -125,13 +127,17 @@ int run_mc(const McCliOptions& o) {
   Stopwatch total;
   const Logger log = o.common.logger();
   Json stages = Json::object();
+  if (int rc = check_output_names({o.input}, {o.source.write_walls, o.vtk}, o.force, o.common))
+    return rc;
+  OutputTransaction outputs;  // --write-walls and --vtk, committed after the report is built
   Stopwatch sw;
-  auto pm = load_param_mesh(o.input);
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   stages["read"] = sw.seconds();
   Json sanitized;
   if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized); rc != kOk) return rc;
-  if (o.source.walls_from_input && !pm->has_walls) return report_error(no_walls_error(o.input), o.common);
+  if (o.source.walls_from_input && !pm->has_walls)
+    return report_error(no_walls_error(o.input), o.common);
   if (!o.source.walls_from_input)
     log.info("mc: tracing " + o.input + " (" + std::to_string(pm->mesh.n_tets()) + " tets)");
   auto tc = motorcycle_complex_for(*pm, complex_source(o.source, log));
@@ -154,7 +160,8 @@ int run_mc(const McCliOptions& o) {
 
   if (!o.source.write_walls.empty() && !stage_failed) {
     sw.reset();
-    if (auto w = write_walls_file(o.source.write_walls, mesh); !w) return report_error(w.error(), o.common);
+    if (auto w = write_walls_file(o.source.write_walls, mesh); !w)
+      return report_error(w.error(), o.common);
     stages["write_walls"] = sw.seconds();
   }
   if (!o.vtk.empty()) {
@@ -173,6 +180,9 @@ int run_mc(const McCliOptions& o) {
   j["sanitize"] = sanitized;
   j["seconds"] = total.seconds();
   j["peak_memory_mb"] = peak_memory_mb();
+  // Exit codes 1 and 5 write nothing (not even --vtk).
+  if (stage_failed || (o.check && !v.ok())) outputs.abort();
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
   if (o.common.json) {
     print_json(j);
   } else {
@@ -195,15 +205,16 @@ void register_mc(CLI::App& app, Commands& commands) {
       "regions): trace its walls from the seamless map (as for quantization: torus and "
       "self-adjacency splits, reduction keeping singular walls) or take them from the file "
       "(--walls-from-input), validate it exactly and report counts and timings");
-  cmd->add_option("FILE", o->input, "Input .hexex file (exactly seamless)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("FILE", o->input, "Input .hexex file (exactly seamless)")->required();
   cmd->add_option("--vtk", o->vtk,
                   "Write arcs (cell data 'kind': 0 regular, 1 boundary, 2 singular) and patches "
                   "(3 interior, 4 boundary) as VTK legacy polydata to this file");
-  cmd->add_flag("--check", o->check, "Exit with code 1 unless the complex passes the validator (a traced complex that fails it always exits with 5)");
+  cmd->add_flag("--check", o->check,
+                "Exit with code 1 unless the complex passes the validator (a traced complex that "
+                "fails it always exits with 5)");
   add_complex_options(cmd, o->source, /*walls_from_input=*/true, /*write_walls=*/true);
   add_no_sanitize(cmd, o->no_sanitize);
+  add_force(cmd, o->force);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_mc(*o); }});
 }

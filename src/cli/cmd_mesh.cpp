@@ -4,6 +4,7 @@
 
 #include "cli/common.h"
 #include "cli/extract_report.h"
+#include "io/files.h"
 #include "pipeline/pipeline.h"
 
 namespace hexquant::cli {
@@ -12,10 +13,10 @@ namespace {
 struct MeshCliOptions {
   CommonOptions common;
   std::string input, output, igm_output;
-  double hexes = 0, scale = 0;
+  double hexes = 0, scale = -1;  // scale < 0: not given
   std::string range = "integer", quantizer = "qgp";
   bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
-  bool require_positive = false;
+  bool require_positive = false, force = false, allow_inverted_input = false;
   double time_limit = 300;
 };
 
@@ -28,17 +29,23 @@ ArcRange parse_range(const std::string& r) {
 int run_mesh(const MeshCliOptions& o) {
   Stopwatch total, sw;
   const Logger log = o.common.logger();
+  if (int rc = check_output_names({o.input}, {o.output, o.igm_output}, o.force, o.common))
+    return rc;
   auto format = hex_format_for(o.output);
   if (!format) return report_error(format.error(), o.common);
-  auto pm = load_param_mesh(o.input);
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
+  if (o.scale >= 0) {
+    if (int rc = check_scale_target(o.scale, *pm, o.common)) return rc;
+  }
   const double read_s = sw.seconds();
   log.info("read: " + std::to_string(pm->mesh.n_tets()) + " tets from " + o.input);
 
   PipelineOptions po;
   po.quantizer = o.quantizer == "rounding" ? Quantizer::Rounding : Quantizer::Qgp;
   po.target_hexes = o.hexes;
-  po.scale = o.scale > 0 ? o.scale : 1.0;
+  po.scale = o.scale >= 0 ? o.scale : 1.0;
+  po.allow_inverted_input = o.allow_inverted_input;
   po.range = parse_range(o.range);
   po.sanitize = !o.no_sanitize;
   po.walls_from_input = o.walls_from_input;
@@ -48,18 +55,22 @@ int run_mesh(const MeshCliOptions& o) {
   auto r = run_pipeline(std::move(*pm), po);
   if (!r) return report_error(r.error(), o.common);
 
+  // Every output of the command is staged here and committed together after the report is
+  // built: a failed check (without --keep-invalid) or a failed write leaves nothing behind.
+  OutputTransaction outputs;
   bool written = false;
   double write_s = 0;
   sw.reset();
   if (r->mesh && (r->ok() || o.keep_invalid)) {
+    set_activity("writing " + o.output);
     if (auto w = write_hex_mesh(o.output, *r->mesh); !w) return report_error(w.error(), o.common);
+    if (!o.igm_output.empty() && r->igm) {
+      set_activity("writing " + o.igm_output);
+      auto w = write_hexex(o.igm_output, to_hexex(r->igm->map));
+      if (!w) return report_error(w.error(), o.common);
+    }
     written = true;
     write_s = sw.seconds();
-    log.info("write: " + o.output);
-  }
-  if (!o.igm_output.empty() && r->igm) {
-    auto w = write_hexex(o.igm_output, to_hexex(r->igm->map));
-    if (!w) return report_error(w.error(), o.common);
   }
 
   Json j = Json::object();
@@ -138,6 +149,8 @@ int run_mesh(const MeshCliOptions& o) {
   j["stage_seconds"] = stages;
   j["seconds"] = total.seconds();
 
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
+  if (written) log.info("write: " + o.output + (o.igm_output.empty() ? "" : ", " + o.igm_output));
   if (o.common.json) {
     print_json(j);
   } else if (r->mesh && r->mesh_report) {
@@ -163,14 +176,15 @@ void register_mesh(CLI::App& app, Commands& commands) {
       "The whole pipeline: seamless map -> motorcycle complex -> quantization -> integer-grid "
       "map -> hex mesh, every stage checked (exit 0 only if the mesh passed every check)");
   cmd->add_option("IN", o->input, "Input .hexex file (tet mesh + seamless parametrization)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("-o,--output", o->output, "Output hex mesh (.mesh, .vtk or .ovm)")->required();
   cmd->add_option("--hexes", o->hexes,
-                  "Target number of hexes N (scale s = cbrt(N / parametric volume))")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--scale", o->scale, "Scale s of the parametrization (default 1)")
-      ->check(CLI::PositiveNumber)
+                  "Target number of hexes N (scale s = cbrt(N / parametric volume)), at most 1e9")
+      ->check(finite_range(0, kMaxHexes, /*lo_open=*/true));
+  cmd->add_option("--scale", o->scale,
+                  "Scale s >= 0 of the parametrization (default 1; 0 = the coarsest valid "
+                  "quantization, qgp only)")
+      ->check(finite_range(0, kMaxScale))
       ->excludes("--hexes");
   cmd->add_option("--range", o->range,
                   "Arc length range of the quantization: positive (Z>0), nonnegative (Z>=0) or "
@@ -185,12 +199,17 @@ void register_mesh(CLI::App& app, Commands& commands) {
   cmd->add_flag("--no-sanitize", o->no_sanitize,
                 "Require an exactly seamless input instead of sanitizing it first");
   cmd->add_option("--time-limit", o->time_limit, "Seconds for the quantization's IQP solves")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(0, kMaxSeconds, /*lo_open=*/true));
   cmd->add_flag("--require-positive", o->require_positive,
                 "Count hexes with a negative scaled Jacobian as a failed check (default: warn)");
-  cmd->add_option("--igm", o->igm_output, "Also write the integer-grid map (.hexex)");
+  cmd->add_option("--igm", o->igm_output,
+                  "Also write the integer-grid map (.hexex), together with the mesh");
   cmd->add_flag("--keep-invalid", o->keep_invalid,
-                "Write the hex mesh even if a check failed (exit code stays 1)");
+                "Write the hex mesh (and --igm) even if a check failed (exit code stays 1)");
+  cmd->add_flag("--allow-inverted-input", o->allow_inverted_input,
+                "Mesh an input with tets that are inverted or flat in 3D (refused with exit code "
+                "3 otherwise: the hex mesh would fold there)");
+  add_force(cmd, o->force);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_mesh(*o); }});
 }

@@ -5,6 +5,7 @@
 #include "cli/common.h"
 #include "cli/complex_source.h"
 #include "igm/igm.h"
+#include "io/files.h"
 #include "mc/mc.h"
 #include "param/param.h"
 #include "quantize/quantize.h"
@@ -24,30 +25,41 @@ struct QuantizeCliOptions {
   double time_limit = 300;
   std::string constraints;
   bool no_lazy = false;
+  bool force = false;
 };
 
 int run_quantize(const QuantizeCliOptions& o) {
   Stopwatch total;
   const Logger log = o.common.logger();
-  auto pm = load_param_mesh(o.input);
+  if (int rc =
+          check_output_names({o.input}, {o.source.write_walls, o.constraints}, o.force, o.common))
+    return rc;
+  // All outputs (--write-walls, --constraints) are committed together at the end.
+  OutputTransaction outputs;
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
+  if (!(o.hexes > 0)) {
+    if (int rc = check_scale_target(o.scale, *pm, o.common)) return rc;
+  }
   Json sanitized;
   if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized); rc != kOk) return rc;
-  if (o.source.walls_from_input && !pm->has_walls) return report_error(no_walls_error(o.input), o.common);
+  if (o.source.walls_from_input && !pm->has_walls)
+    return report_error(no_walls_error(o.input), o.common);
   auto tc = motorcycle_complex_for(*pm, complex_source(o.source, log));
   if (!tc) return report_error(tc.error(), o.common);
   *pm = ParamMesh{};
   const MotorcycleComplex& mc = tc->mc;
   // The quantizer requires a valid complex; stored walls can be wrong, traced ones must not be.
   if (const McValidation v = validate(mc, tc->mesh, tc->analysis); !v.ok()) {
-    return report_error(
-        make_error(tc->traced ? ErrorCode::StageFailed : ErrorCode::InvalidInput,
-                   o.input + ": the motorcycle complex is not valid (" + std::to_string(v.n_failures) +
-                       " failures, first: " + v.failures.front() + ")"),
-        o.common);
+    return report_error(make_error(tc->traced ? ErrorCode::StageFailed : ErrorCode::InvalidInput,
+                                   o.input + ": the motorcycle complex is not valid (" +
+                                       std::to_string(v.n_failures) +
+                                       " failures, first: " + v.failures.front() + ")"),
+                        o.common);
   }
   if (!o.source.write_walls.empty()) {
-    if (auto w = write_walls_file(o.source.write_walls, tc->mesh); !w) return report_error(w.error(), o.common);
+    if (auto w = write_walls_file(o.source.write_walls, tc->mesh); !w)
+      return report_error(w.error(), o.common);
   }
   const double seconds_complex = total.seconds();
   QuantizeOptions qo;
@@ -115,10 +127,12 @@ int run_quantize(const QuantizeCliOptions& o) {
   j["ms_per_arc"] = 1000.0 * q->seconds / std::max(1, mc.n_arcs());
   j["sanitize"] = sanitized;
   j["seconds"] = total.seconds();
+  if (!check.valid) outputs.abort();  // exit 1: nothing written
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
   if (o.common.json) {
     print_json(j);
   } else {
-    std::printf("%s\n", j.dump(2).c_str());
+    out_printf("%s\n", json_text(j, 2).c_str());
   }
   return check.valid ? kOk : kCheckFailed;
 }
@@ -132,17 +146,20 @@ void register_quantize(CLI::App& app, Commands& commands) {
       "Quantize the motorcycle complex: integer arc lengths minimizing (9) subject to "
       "consistency and validity (paper Sec. 5, Algorithm 1). The complex is traced (as in "
       "`hexquant mc`) unless --walls-from-input is given");
-  cmd->add_option("FILE", o->input, "Input .hexex file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("FILE", o->input, "Input .hexex file")->required();
   add_complex_options(cmd, o->source, /*walls_from_input=*/true, /*write_walls=*/true);
-  cmd->add_option("--scale", o->scale, "Scale s of objective (9): target arc lengths s*|phi(a)|")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--hexes", o->hexes, "Target number of hexes N (s = cbrt(N / volume))")
-      ->check(CLI::PositiveNumber)
+  cmd->add_option("--scale", o->scale,
+                  "Scale s >= 0 of objective (9): target arc lengths s*|phi(a)| (default 1; 0 = "
+                  "the coarsest valid quantization)")
+      ->check(finite_range(0, kMaxScale));
+  cmd->add_option("--hexes", o->hexes,
+                  "Target number of hexes N (s = cbrt(N / volume)), at most 1e9")
+      ->check(finite_range(0, kMaxHexes, /*lo_open=*/true))
       ->excludes("--scale");
   cmd->add_option("--range", o->range, "Value range of the arc lengths")
       ->check(CLI::IsMember({"positive", "nonnegative", "integer"}));
   cmd->add_option("--time-limit", o->time_limit, "Seconds for all IQP solves")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(0, kMaxSeconds, /*lo_open=*/true));
   cmd->add_option("--constraints", o->constraints,
                   "Write the path constraints (Sec. 6.1) of a valid quantization to this file, "
                   "for `hexquant igm --constraints`; they refer to the mesh the complex was built "
@@ -152,6 +169,7 @@ void register_quantize(CLI::App& app, Commands& commands) {
                 "(10), no separation or topology constraints (the result may be invalid; the "
                 "independent check reports it)");
   add_no_sanitize(cmd, o->no_sanitize);
+  add_force(cmd, o->force);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_quantize(*o); }});
 }

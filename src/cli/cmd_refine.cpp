@@ -5,6 +5,7 @@
 
 #include "cli/common.h"
 #include "generate/generate.h"
+#include "io/files.h"
 
 namespace hexquant::cli {
 namespace {
@@ -13,7 +14,7 @@ struct RefineCliOptions {
   CommonOptions common;
   std::string input, output;
   int levels = 1;
-  bool doubles = false, no_check = false;
+  bool doubles = false, no_check = false, force = false;
 };
 
 struct Summary {
@@ -39,9 +40,11 @@ Summary summarize(const ParamAnalysis& pa) {
 std::string mismatch(const Summary& in, const Summary& out, int levels) {
   const long long e = 1LL << levels, f = e * e, t = f * e;
   auto differs = [](const char* what, long long got, long long want) {
-    return std::string(what) + " " + std::to_string(got) + " (expected " + std::to_string(want) + ")";
+    return std::string(what) + " " + std::to_string(got) + " (expected " + std::to_string(want) +
+           ")";
   };
-  if (out.inverted != t * in.inverted) return differs("inverted tets", out.inverted, t * in.inverted);
+  if (out.inverted != t * in.inverted)
+    return differs("inverted tets", out.inverted, t * in.inverted);
   if (out.degenerate != t * in.degenerate)
     return differs("degenerate tets", out.degenerate, t * in.degenerate);
   if (out.non_seamless != f * in.non_seamless)
@@ -65,14 +68,16 @@ int run_refine(const RefineCliOptions& o) {
     return report_error(make_error(ErrorCode::Usage, "refine: --levels must be in [0, 8]"),
                         o.common);
   }
-  auto pm = load_param_mesh(o.input);
+  if (int rc = check_output_names({o.input}, {o.output}, o.force, o.common)) return rc;
+  OutputTransaction outputs;  // committed after the report is built
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   const long long predicted = static_cast<long long>(pm->mesh.n_tets()) << (3 * o.levels);
   if (predicted > 50'000'000) {
-    return report_error(make_error(ErrorCode::Usage,
-                                   "refine: " + std::to_string(predicted) +
-                                       " tets would exceed the limit of 5e7: lower --levels"),
-                        o.common);
+    return report_error(
+        make_error(ErrorCode::Usage, "refine: " + std::to_string(predicted) +
+                                         " tets would exceed the limit of 5e7: lower --levels"),
+        o.common);
   }
   Stopwatch sw;
   RefineStats stats;
@@ -80,13 +85,15 @@ int run_refine(const RefineCliOptions& o) {
   if (!refined) return report_error(refined.error(), o.common);
   const double refine_s = sw.seconds();
   log.verbose("refined " + std::to_string(stats.tets_in) + " -> " +
-              std::to_string(refined->mesh.n_tets()) + " tets in " + std::to_string(refine_s) + " s");
+              std::to_string(refined->mesh.n_tets()) + " tets in " + std::to_string(refine_s) +
+              " s");
   if (stats.children_non_positive_3d > 0) {
     log.info("warning: " + std::to_string(stats.children_non_positive_3d) +
              " children are not positive in 3D although their parent is (rounded midpoints)");
   }
   if (!o.no_check) {
-    const std::string bad = mismatch(summarize(analyze(*pm)), summarize(analyze(*refined)), o.levels);
+    const std::string bad =
+        mismatch(summarize(analyze(*pm)), summarize(analyze(*refined)), o.levels);
     const long long walls_in = pm->has_walls ? pm->n_walls() : 0;
     const long long walls_out = refined->has_walls ? refined->n_walls() : 0;
     std::string why = bad;
@@ -114,10 +121,12 @@ int run_refine(const RefineCliOptions& o) {
   j["checked"] = !o.no_check;
   j["refine_seconds"] = refine_s;
   j["seconds"] = total.seconds();
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
   if (o.common.json) {
     print_json(j);
   } else {
-    for (auto& [k, v] : j.items()) std::printf("  %-28s %s\n", k.c_str(), v.dump().c_str());
+    const Json safe = utf8_safe_json(j);  // file names may hold bytes that are not UTF-8
+    for (auto& [k, v] : safe.items()) out_printf("  %-28s %s\n", k.c_str(), v.dump().c_str());
   }
   return kOk;
 }
@@ -132,12 +141,13 @@ void register_refine(CLI::App& app, Commands& commands) {
       "scaling studies. Singular nodes and links are unchanged, singular edges double per level; "
       "walls and features are carried over. The exact analysis of input and result is compared "
       "before the file is written.");
-  cmd->add_option("FILE", o->input, "Input .hexex file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("FILE", o->input, "Input .hexex file")->required();
   cmd->add_option("--levels", o->levels, "Number of subdivision levels (0..8)")
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Output .hexex file (written atomically)")->required();
   cmd->add_flag("--doubles", o->doubles, "Write parameters as doubles instead of exact p/q");
   cmd->add_flag("--no-check", o->no_check, "Skip comparing the analyses of input and result");
+  add_force(cmd, o->force);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_refine(*o); }});
 }

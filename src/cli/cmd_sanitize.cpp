@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli/common.h"
+#include "io/files.h"
 #include "io/hexex.h"
 #include "seamless/seamless.h"
 
@@ -63,14 +64,14 @@ Json report_json(const SanitizeCmdOptions& o, const SanitizeReport& r) {
 }
 
 void print_table(const Json& j) {
-  auto row = [](const char* k, const std::string& v) { std::printf("  %-26s %s\n", k, v.c_str()); };
-  std::printf("%s -> %s\n", j["input"].get<std::string>().c_str(),
-              j["output"].get<std::string>().c_str());
+  auto row = [](const char* k, const std::string& v) { out_printf("  %-26s %s\n", k, v.c_str()); };
+  out_printf("%s -> %s\n", j["input"].get<std::string>().c_str(),
+             j["output"].get<std::string>().c_str());
   row("ran", j["ran"].get<bool>() ? "yes" : "no (already truly seamless)");
-  for (const char* k : {"max_displacement", "max_displacement_relative", "sheets", "cut_sheets",
-                        "boundary_sheets", "feature_sheets", "cut_faces", "branches",
-                        "branch_edges", "nodes", "node_sectors", "equations", "unknowns", "rank",
-                        "double_exact", "valid", "seconds", "total_seconds"}) {
+  for (const char* k :
+       {"max_displacement", "max_displacement_relative", "sheets", "cut_sheets", "boundary_sheets",
+        "feature_sheets", "cut_faces", "branches", "branch_edges", "nodes", "node_sectors",
+        "equations", "unknowns", "rank", "double_exact", "valid", "seconds", "total_seconds"}) {
     row(k, j[k].dump());
   }
   row("verification", j["verification"].get<std::string>());
@@ -79,7 +80,9 @@ void print_table(const Json& j) {
 int run_sanitize(SanitizeCmdOptions& o) {
   Stopwatch total;
   o.sanitize.logger = o.common.logger();
-  auto pm = load_param_mesh(o.input);
+  if (int rc = check_output_names({o.input}, {o.output}, o.sanitize.force, o.common)) return rc;
+  OutputTransaction outputs;  // committed after the report is built
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   o.sanitize.align_walls = pm->has_walls;  // as the automatic sanitization of the other commands
   auto res = sanitize(*pm, o.sanitize);
@@ -87,10 +90,10 @@ int run_sanitize(SanitizeCmdOptions& o) {
   const SanitizeReport& rep = res->report;
   Json j = report_json(o, rep);
   if (!rep.verification.ok()) {  // sanitize() never returns this; an exact input is checked
-    return report_error(make_error(ErrorCode::SanitizeFailed,
-                                   "sanitize: result fails the exact check: " +
-                                       rep.verification.message()),
-                        o.common, j);
+    return report_error(
+        make_error(ErrorCode::SanitizeFailed,
+                   "sanitize: result fails the exact check: " + rep.verification.message()),
+        o.common, j);
   }
   const HexexFile file = to_hexex(res->mesh);
   Result<bool> written = true;
@@ -109,6 +112,7 @@ int run_sanitize(SanitizeCmdOptions& o) {
   }
   if (!written) return report_error(written.error(), o.common, j);
   j["total_seconds"] = total.seconds();
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common, j);
   if (o.common.json) {
     print_json(j);
   } else {
@@ -129,7 +133,7 @@ void register_sanitize(CLI::App& app, Commands& commands) {
       "written unchanged. Exit code 3 if the input has flipped or degenerate tets (never "
       "repaired), 4 if the map cannot be sanitized (not nearly seamless, a sanitized tet flips), "
       "5 if the result cannot be written as doubles without --exact");
-  cmd->add_option("IN", o->input, "Input .hexex file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("IN", o->input, "Input .hexex file")->required();
   cmd->add_option("-o,--output", o->output, "Output .hexex file (written atomically)")->required();
   cmd->add_flag("--exact", o->exact,
                 "Write parameters as exact p/q rationals. Default: doubles, written as their exact "
@@ -138,16 +142,17 @@ void register_sanitize(CLI::App& app, Commands& commands) {
                 "Re-chart along a spanning tree of the tets first (fewer cut sheets when the input "
                 "uses many small charts); the output uses the new charts");
   cmd->add_flag("--force", o->sanitize.force,
-                "Sanitize even if the input already passes the exact check");
+                "Sanitize even if the input already passes the exact check; also allows the "
+                "output to replace the input file (refused otherwise)");
   cmd->add_option("--snap-tolerance", o->sanitize.snap_tolerance,
                   "Largest accepted snapping residual, relative to the face's longest parametric "
                   "edge (rotations, boundary/feature alignment, feature edges)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(0, 1, /*lo_open=*/true));
   cmd->add_option("--snap-margin", o->sanitize.snap_margin,
                   "Required ratio of the second-best to the best snapping residual")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 1e300));
+      ->check(finite_range(1, 1e300));
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_sanitize(*o); }});
 }

@@ -5,6 +5,7 @@
 
 #include "cli/common.h"
 #include "cli/complex_source.h"
+#include "io/files.h"
 #include "param/param.h"
 #include "trace/trace.h"
 
@@ -16,13 +17,15 @@ struct TraceCliOptions {
   std::string input;
   ComplexCliOptions source;
   bool no_sanitize = false;
+  bool force = false;
 };
-
 
 int run_trace(const TraceCliOptions& o) {
   Stopwatch total;
   const Logger log = o.common.logger();
-  auto pm = load_param_mesh(o.input);
+  if (int rc = check_output_names({o.input}, {o.source.write_walls}, o.force, o.common)) return rc;
+  OutputTransaction outputs;  // --write-walls, committed after the report is built
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
   const double read_s = total.seconds();
   Json sanitized;
@@ -32,12 +35,14 @@ int run_trace(const TraceCliOptions& o) {
   auto res = trace_motorcycle_complex(*pm, to);
   if (!res) return report_error(res.error(), o.common);
   Stopwatch check_sw;
-  if (auto ok = validate_trace(*pm, *res, !to.split_self_adjacent); !ok) return report_error(ok.error(), o.common);
+  if (auto ok = validate_trace(*pm, *res, !to.split_self_adjacent); !ok)
+    return report_error(ok.error(), o.common);
   const double check_s = check_sw.seconds();
   double write_s = 0;
   if (!o.source.write_walls.empty()) {
     Stopwatch wsw;
-    if (auto w = write_walls_file(o.source.write_walls, res->mesh); !w) return report_error(w.error(), o.common);
+    if (auto w = write_walls_file(o.source.write_walls, res->mesh); !w)
+      return report_error(w.error(), o.common);
     write_s = wsw.seconds();
   }
   const TraceStats& st = res->stats;
@@ -76,12 +81,13 @@ int run_trace(const TraceCliOptions& o) {
   j["sanitize"] = sanitized;
   j["seconds"] = total.seconds();
   j["peak_memory_mb"] = peak_memory_mb();
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
   if (o.common.json) {
     print_json(j);
     return kOk;
   }
-  auto row = [](const char* k, const std::string& v) { std::printf("  %-28s %s\n", k, v.c_str()); };
-  std::printf("%s\n", o.input.c_str());
+  auto row = [](const char* k, const std::string& v) { out_printf("  %-28s %s\n", k, v.c_str()); };
+  out_printf("%s\n", o.input.c_str());
   row("input tets", std::to_string(st.tets_in));
   row("refined tets", std::to_string(st.tets));
   row("walls (faces, incl. boundary)", std::to_string(st.walls));
@@ -93,13 +99,16 @@ int run_trace(const TraceCliOptions& o) {
   row("after reduction", std::to_string(a.blocks) + " blocks, " + std::to_string(a.patches) +
                              " patches, " + std::to_string(a.arcs) + " arcs, " +
                              std::to_string(a.nodes) + " nodes");
-  row("toroidal blocks found/split", std::to_string(st.toroidal_found) + " / " + std::to_string(st.torus_splits));
-  row("self-adjacent found/split", std::to_string(st.self_adjacent_found) + " / " +
-                                       std::to_string(st.self_adjacent_splits));
+  row("toroidal blocks found/split",
+      std::to_string(st.toroidal_found) + " / " + std::to_string(st.torus_splits));
+  row("self-adjacent found/split",
+      std::to_string(st.self_adjacent_found) + " / " + std::to_string(st.self_adjacent_splits));
   char buf[256];
-  std::snprintf(buf, sizeof buf, "read %.3f, spawn %.3f, trace %.3f, blocks %.3f, split %.3f, reduce %.3f, check %.3f",
-                read_s, st.seconds_spawn, st.seconds_trace, st.seconds_blocks, st.seconds_split,
-                st.seconds_reduce, check_s);
+  std::snprintf(
+      buf, sizeof buf,
+      "read %.3f, spawn %.3f, trace %.3f, blocks %.3f, split %.3f, reduce %.3f, check %.3f", read_s,
+      st.seconds_spawn, st.seconds_trace, st.seconds_blocks, st.seconds_split, st.seconds_reduce,
+      check_s);
   row("stage seconds", buf);
   row("seconds", std::to_string(j["seconds"].get<double>()));
   row("peak memory (MB)", std::to_string(j["peak_memory_mb"].get<double>()));
@@ -111,13 +120,16 @@ int run_trace(const TraceCliOptions& o) {
 void register_trace(CLI::App& app, Commands& commands) {
   auto o = std::make_shared<TraceCliOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "trace", "Compute the motorcycle complex's walls from a truly seamless map (ignores walls "
-               "stored in the file): spawn fronts at singular and concave edges (and features), "
-               "trace them exactly, split toroidal (and self-adjacent) blocks, reduce; the result "
-               "is checked. The tracing stage of `hexquant mc`, with the same defaults");
-  cmd->add_option("FILE", o->input, "Input .hexex file (sanitized first unless truly seamless)")->required()->check(CLI::ExistingFile);
+      "trace",
+      "Compute the motorcycle complex's walls from a truly seamless map (ignores walls "
+      "stored in the file): spawn fronts at singular and concave edges (and features), "
+      "trace them exactly, split toroidal (and self-adjacent) blocks, reduce; the result "
+      "is checked. The tracing stage of `hexquant mc`, with the same defaults");
+  cmd->add_option("FILE", o->input, "Input .hexex file (sanitized first unless truly seamless)")
+      ->required();
   add_complex_options(cmd, o->source, /*walls_from_input=*/false, /*write_walls=*/true);
   add_no_sanitize(cmd, o->no_sanitize);
+  add_force(cmd, o->force);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_trace(*o); }});
 }

@@ -20,6 +20,12 @@ namespace hexquant::cli {
 
 using Json = nlohmann::ordered_json;
 
+/// Limits of the command-line values (README §Limits). A target beyond kMaxHexes hexes is more
+/// than the program can hold in memory; time limits beyond kMaxSeconds are typos.
+inline constexpr double kMaxHexes = 1e9;
+inline constexpr double kMaxScale = 1e6;
+inline constexpr double kMaxSeconds = 1e7;
+
 /// Options every command has.
 struct CommonOptions {
   bool json = false;
@@ -38,8 +44,52 @@ void add_common(CLI::App* cmd, CommonOptions& o);
 int report_error(const Error& e, const CommonOptions& o, Json extra = Json::object());
 int exit_code_for(ErrorCode code);
 
-/// Prints the JSON report (one object, one line) to stdout.
+// ---- The report stream. ---------------------------------------------------------------------
+// stdout carries the command's report only. While a command runs, file descriptor 1 points at
+// stderr, so whatever a third-party library prints (CHOLMOD, CoinOR, ...) lands on stderr; the
+// report goes to the original stdout through these functions.
+
+/// Points fd 1 at stderr and keeps the original stdout for the report (cli::run).
+void redirect_stdout_to_stderr();
+/// printf to the report stream (tables of the human-readable reports).
+void out_printf(const char* format, ...) __attribute__((format(printf, 1, 2)));
+/// Prints the JSON report (one object, one line) to the report stream; every string in it is
+/// made valid UTF-8 first (utf8_safe), so printing never fails.
 void print_json(const Json& j);
+/// True once a JSON object was printed (a command prints at most one).
+bool json_printed();
+/// The text of `j` (one line, or indented) with every string and key made valid UTF-8.
+std::string json_text(const Json& j, int indent = -1);
+/// `s` with every byte that is not part of a valid UTF-8 sequence written as "\xHH".
+std::string utf8_safe(std::string_view s);
+/// `j` with utf8_safe applied to every string and key (dump() cannot fail on the result).
+Json utf8_safe_json(const Json& j);
+
+// ---- Activity, for the message of an unexpected failure ("out of memory while reading X"). --
+void set_activity(std::string what);
+const std::string& activity();
+
+/// load_param_mesh with the activity set ("reading FILE", then "processing FILE").
+Result<ParamMesh> load_input(const std::string& path);
+
+// ---- Command-line values. ---------------------------------------------------------------------
+/// A finite number in [lo, hi] (lo excluded if `lo_open`); the message names the range, e.g.
+/// "must be a number > 0 and <= 1e+09, got 'nan'".
+CLI::Validator finite_range(double lo, double hi, bool lo_open = false);
+/// Exit code 64 with a message (and the JSON error object under --json).
+int usage_error(const std::string& message, const CommonOptions& o);
+/// The expected hex count s^3 V of a scale must stay within kMaxHexes (the volume is known only
+/// after reading the input). Returns kOk or the usage error.
+int check_scale_target(double scale, const ParamMesh& pm, const CommonOptions& o);
+/// Parametric volume of the input in doubles (a measurement, for the check above).
+double parametric_volume_d(const ParamMesh& pm);
+
+/// An output that names an input file is refused unless `force`; two outputs naming the same
+/// file are always refused (exit 64). Empty names are ignored.
+int check_output_names(const std::vector<std::string>& inputs,
+                       const std::vector<std::string>& outputs, bool force, const CommonOptions& o);
+/// Adds --force ("an output may replace an input file") to a command that has no --force yet.
+void add_force(CLI::App* cmd, bool& force);
 
 /// Adds --no-sanitize (skip the automatic sanitization of sanitize_input) to a command.
 void add_no_sanitize(CLI::App* cmd, bool& no_sanitize);

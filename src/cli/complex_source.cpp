@@ -16,7 +16,8 @@ Json counts_json(const ComplexCounts& c) {
   return j;
 }
 
-void add_complex_options(CLI::App* cmd, ComplexCliOptions& o, bool walls_from_input, bool write_walls) {
+void add_complex_options(CLI::App* cmd, ComplexCliOptions& o, bool walls_from_input,
+                         bool write_walls) {
   if (walls_from_input) {
     cmd->add_flag("--walls-from-input", o.walls_from_input,
                   "Build the complex from the wall section stored in the file instead of tracing "
@@ -48,8 +49,9 @@ ComplexSource complex_source(const ComplexCliOptions& o, const Logger& log) {
 
 Error no_walls_error(const std::string& file) {
   return Error{ErrorCode::InvalidInput,
-               file + ": the file has no wall section; --walls-from-input builds the complex from "
-                      "the walls stored in the input (leave it out to trace them)",
+               file +
+                   ": the file has no wall section; --walls-from-input builds the complex from "
+                   "the walls stored in the input (leave it out to trace them)",
                {}};
 }
 
@@ -59,10 +61,7 @@ Result<bool> write_walls_file(const std::string& path, const ParamMesh& pm) {
   return write_hexex(path, to_hexex(pm), wo);
 }
 
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 void add_trace_json(Json& j, const TracedComplex& c) {
   const TraceStats& st = c.trace;

@@ -20,7 +20,8 @@ struct ComplexCliOptions {
 
 /// Adds --no-reduce, --[no-]keep-singular-walls, --[no-]split-self-adjacent, and optionally
 /// --walls-from-input and --write-walls.
-void add_complex_options(CLI::App* cmd, ComplexCliOptions& o, bool walls_from_input, bool write_walls);
+void add_complex_options(CLI::App* cmd, ComplexCliOptions& o, bool walls_from_input,
+                         bool write_walls);
 
 ComplexSource complex_source(const ComplexCliOptions& o, const Logger& log);
 

@@ -32,7 +32,8 @@ Json hex_report_json(const std::string& input, const std::string& output, const 
   j["nonpositive_jacobian_hexes"] = q.nonpositive;
   Json hist = Json::object();
   Json edges = Json::array(), counts = Json::array();
-  for (int b = 0; b <= QualityStats::kBins; ++b) edges.push_back(-1.0 + 2.0 * b / QualityStats::kBins);
+  for (int b = 0; b <= QualityStats::kBins; ++b)
+    edges.push_back(-1.0 + 2.0 * b / QualityStats::kBins);
   for (int c : q.histogram) counts.push_back(c);
   hist["edges"] = edges;
   hist["counts"] = counts;
@@ -61,8 +62,10 @@ Json hex_report_json(const std::string& input, const std::string& output, const 
   in["igm_problem"] = st.igm.grid_reason;
   in["non_integer_translations"] = st.igm.non_integer_transitions;
   in["non_seamless_faces"] = st.igm.non_seamless_faces;
-  in["off_grid_singular_edges"] = st.igm.non_integer_singular_edges + st.igm.unaligned_singular_edges;
-  in["off_grid_boundary_faces"] = st.igm.non_integer_boundary_faces + st.igm.unaligned_boundary_faces;
+  in["off_grid_singular_edges"] =
+      st.igm.non_integer_singular_edges + st.igm.unaligned_singular_edges;
+  in["off_grid_boundary_faces"] =
+      st.igm.non_integer_boundary_faces + st.igm.unaligned_boundary_faces;
   j["input"] = in;
   Json sk = Json::object();
   sk["cells"] = st.cells;
@@ -82,10 +85,10 @@ Json hex_report_json(const std::string& input, const std::string& output, const 
 
 void print_hex_report(const Json& j) {
   auto row = [](const std::string& k, const std::string& v) {
-    std::printf("  %-30s %s\n", k.c_str(), v.c_str());
+    out_printf("  %-30s %s\n", k.c_str(), v.c_str());
   };
-  std::printf("%s -> %s\n", j["file"].get<std::string>().c_str(),
-              j["output"].get<std::string>().c_str());
+  out_printf("%s -> %s\n", j["file"].get<std::string>().c_str(),
+             j["output"].get<std::string>().c_str());
   for (const char* k : {"hexes", "vertices", "min_scaled_jacobian", "mean_scaled_jacobian",
                         "min_scaled_jacobian_centre", "mean_scaled_jacobian_centre",
                         "negative_jacobian_hexes", "parametric_volume_exact", "hex_volume",
@@ -112,6 +115,5 @@ void print_hex_report(const Json& j) {
   for (auto& [k, v] : j["stage_seconds"].items()) t += (t.empty() ? "" : ", ") + k + " " + v.dump();
   row("seconds", j["seconds"].dump() + " (" + t + ")");
 }
-
 
 }  // namespace hexquant::cli

@@ -16,6 +16,9 @@ const char* to_string(ParseStatus s) {
     case ParseStatus::Garbage: return "not a number";
     case ParseStatus::NotFinite: return "not a finite number";
     case ParseStatus::ZeroDenominator: return "zero denominator";
+    case ParseStatus::TooLarge:  // the numbers are kMaxDecimalExponent, ... of rational.h
+      return "too large for an exact parameter (allowed: decimal exponents up to +-4000, at "
+             "most 20000 digits, numerator and denominator of at most 16384 bits)";
   }
   return "?";
 }
@@ -87,6 +90,11 @@ void append_dyadic(std::string& out, const mpz_class& num, unsigned long k) {
   mpz_get_str(digits.data(), 10, scaled.get_mpz_t());
   digits.resize(std::strlen(digits.c_str()));
   append_scaled(out, negative, digits, k);
+}
+
+bool within_bounds(const Rational& q) {
+  return mpz_sizeinbase(q.get_num_mpz_t(), 2) <= kMaxRationalBits &&
+         mpz_sizeinbase(q.get_den_mpz_t(), 2) <= kMaxRationalBits;
 }
 
 }  // namespace
@@ -162,6 +170,8 @@ ParseStatus parse_rational(std::string_view t, Rational& out) {
     if (!digits(t, p, false) || p != slash) return ParseStatus::Garbage;
     std::size_t q = slash + 1;
     if (!digits(t, q, false) || q != t.size()) return ParseStatus::Garbage;
+    if (slash - pos > kMaxTokenDigits || t.size() - slash - 1 > kMaxTokenDigits)
+      return ParseStatus::TooLarge;
     mpz_class num, den;
     set_mpz(num, t.substr(pos, slash - pos));
     set_mpz(den, t.substr(slash + 1));
@@ -169,7 +179,7 @@ ParseStatus parse_rational(std::string_view t, Rational& out) {
     if (negative) num = -num;
     out = Rational(num, den);
     out.canonicalize();
-    return ParseStatus::Ok;
+    return within_bounds(out) ? ParseStatus::Ok : ParseStatus::TooLarge;
   }
   // Decimal: int part, optional fraction, optional exponent; at least one mantissa digit.
   std::size_t p = pos;
@@ -185,6 +195,7 @@ ParseStatus parse_rational(std::string_view t, Rational& out) {
     frac_digits = static_cast<long>(p - frac_begin);
   }
   if (mantissa.empty()) return looks_not_finite(t) ? ParseStatus::NotFinite : ParseStatus::Garbage;
+  if (mantissa.size() > kMaxTokenDigits) return ParseStatus::TooLarge;
   long exponent = 0;
   if (p < t.size() && (t[p] == 'e' || t[p] == 'E')) {
     ++p;
@@ -192,10 +203,17 @@ ParseStatus parse_rational(std::string_view t, Rational& out) {
     if (!digits(t, p, true)) return ParseStatus::Garbage;
     const auto [ptr, ec] = std::from_chars(t.data() + exp_begin + (t[exp_begin] == '+' ? 1 : 0),
                                            t.data() + p, exponent);
-    if (ec != std::errc() || exponent > 100000 || exponent < -100000) return ParseStatus::Garbage;
+    if (ec == std::errc::result_out_of_range) {
+      exponent = kMaxDecimalExponent + 1;  // too large, decided after the syntax check
+    } else if (ec != std::errc()) {
+      return ParseStatus::Garbage;
+    }
     (void)ptr;
   }
   if (p != t.size()) return looks_not_finite(t) ? ParseStatus::NotFinite : ParseStatus::Garbage;
+  // After the syntax, so "1e99999x" is garbage, not too large.
+  if (exponent > kMaxDecimalExponent || exponent < -kMaxDecimalExponent)
+    return ParseStatus::TooLarge;
   mpz_class num;
   set_mpz(num, mantissa);
   if (negative) num = -num;
@@ -208,7 +226,7 @@ ParseStatus parse_rational(std::string_view t, Rational& out) {
     out = Rational(num, pow10);
     out.canonicalize();
   }
-  return ParseStatus::Ok;
+  return within_bounds(out) ? ParseStatus::Ok : ParseStatus::TooLarge;
 }
 
 ParseStatus parse_double(std::string_view t, double& out) {

@@ -86,12 +86,23 @@ inline Vec3d to_double(const Vec3Q& v) { return {v[0].get_d(), v[1].get_d(), v[2
 inline Rational from_double(double d) { return Rational(d); }
 
 /// Result of parsing one numeric token.
-enum class ParseStatus { Ok, Empty, Garbage, NotFinite, ZeroDenominator };
+enum class ParseStatus { Ok, Empty, Garbage, NotFinite, ZeroDenominator, TooLarge };
+
+/// Bounds of an exact parameter token (parse_rational), far beyond anything a seamless map
+/// needs (every double is a rational of at most 1075 bits): an explicit decimal exponent of at
+/// most kMaxDecimalExponent in magnitude, at most kMaxTokenDigits digits, and a canonical value
+/// whose numerator and denominator have at most kMaxRationalBits bits each (10^4000 has 13288).
+/// Without them one 7-byte token ("1e99999") costs every later exact computation a
+/// 330,000-bit number.
+inline constexpr long kMaxDecimalExponent = 4000;
+inline constexpr std::size_t kMaxTokenDigits = 20000;
+inline constexpr std::size_t kMaxRationalBits = 16384;
 const char* to_string(ParseStatus s);
 
 /// Parses a parameter token exactly: "p/q" (GMP syntax, any length), an integer, or a decimal
 /// "[-]d[.d][e[-]d]" read as the exact decimal value (0.1 becomes 1/10, not the nearest double).
-/// The result is canonical. "nan", "inf", a zero denominator and anything else are rejected.
+/// The result is canonical. "nan", "inf", a zero denominator and anything else are rejected;
+/// values beyond the bounds above give ParseStatus::TooLarge.
 ParseStatus parse_rational(std::string_view token, Rational& out);
 
 /// Parses a double token (positions); rejects NaN, infinities and trailing garbage.

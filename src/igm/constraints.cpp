@@ -2,7 +2,6 @@
 // Path constraints (eq. 13): validation against a mesh, exact residuals, and the text format
 // documented in igm.h.
 #include <charconv>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -58,6 +57,7 @@ class Reader {
     return make_error(ErrorCode::MalformedInput, name_ + ":" + std::to_string(line) + ": " + what);
   }
   bool at_end() const { return pos_ >= tokens_.size(); }
+  std::size_t remaining() const { return at_end() ? 0 : tokens_.size() - pos_; }
   bool keyword(std::string_view k) {
     if (at_end() || tokens_[pos_].text != k) return false;
     ++pos_;
@@ -165,12 +165,16 @@ Result<PathConstraintSet> parse_path_constraints(std::string_view text, const st
   if (!in.integer(version) || version != 1)
     return in.error("unsupported format version (expected 1)");
   if (!in.keyword("hexes") || !in.integer(pcs.hexes)) return in.error("expected 'hexes <integer>'");
-  if (!in.keyword("scale") || !in.real(pcs.scale) || !(pcs.scale > 0))
-    return in.error("expected 'scale <positive number>'");
+  // s = 0 is the coarsest quantization (the paper's headline setting).
+  if (!in.keyword("scale") || !in.real(pcs.scale) || !(pcs.scale >= 0))
+    return in.error("expected 'scale <non-negative number>'");
   if (!in.keyword("root") || !in.index(pcs.root_vertex) || !in.index(pcs.root_tet))
     return in.error("expected 'root <vertex> <tet>'");
   int k = 0;
   if (!in.keyword("constraints") || !in.index(k)) return in.error("expected 'constraints <count>'");
+  // A constraint takes at least 8 tokens: never allocate more than the file can hold.
+  if (static_cast<std::size_t>(k) > in.remaining() / 8)
+    return in.error("declares " + std::to_string(k) + " constraints, more than the file holds");
   pcs.constraints.resize(k);
   for (PathConstraint& c : pcs.constraints) {
     if (!in.index(c.vertex_from) || !in.index(c.tet_from) || !in.index(c.vertex_to) ||
@@ -185,6 +189,8 @@ Result<PathConstraintSet> parse_path_constraints(std::string_view text, const st
     }
     int m = 0;
     if (!in.index(m)) return in.error("expected the number of crossed half-faces");
+    if (static_cast<std::size_t>(m) > in.remaining())
+      return in.error("declares " + std::to_string(m) + " half-faces, more than the file holds");
     c.halffaces.resize(m);
     for (int& h : c.halffaces)
       if (!in.index(h)) return in.error("expected a half-face index");
@@ -194,12 +200,9 @@ Result<PathConstraintSet> parse_path_constraints(std::string_view text, const st
 }
 
 Result<PathConstraintSet> read_path_constraints(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return make_error(ErrorCode::Io, path + ": cannot open");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) return make_error(ErrorCode::Io, path + ": read error");
-  return parse_path_constraints(ss.str(), path);
+  auto text = read_text_file(path);  // regular files only, OS reason on failure
+  if (!text) return text.error();
+  return parse_path_constraints(*text, path);
 }
 
 std::string format_path_constraints(const PathConstraintSet& pcs) {

@@ -7,11 +7,10 @@
 #include <cctype>
 #include <charconv>
 #include <cstdint>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "io/hex_mesh_io.h"
+#include "io/files.h"
 
 namespace hexquant {
 namespace {
@@ -707,12 +706,9 @@ Result<HexMeshFile> parse_hex_mesh(std::string_view text, const std::string& nam
 Result<HexMeshFile> read_hex_mesh(const std::string& path) {
   auto fmt = hex_format_for(path);
   if (!fmt) return fmt.error();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::Io, path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return make_error(ErrorCode::Io, path + ": read error");
-  return parse_hex_mesh(ss.str(), path, *fmt);
+  auto text = read_text_file(path);  // regular files only, the OS reason on failure
+  if (!text) return text.error();
+  return parse_hex_mesh(*text, path, *fmt);
 }
 
 }  // namespace hexquant

@@ -1,17 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "io/hexex.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
 
 namespace hexquant {
 namespace {
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+}
 
 // Iterates non-blank lines and keeps the 1-based line number for messages.
 class LineReader {
@@ -34,6 +34,8 @@ class LineReader {
     return false;
   }
   int line() const { return line_; }
+  /// Bytes not read yet: a bound on how many entries the rest of the file can hold.
+  std::size_t remaining() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
 
  private:
   std::string_view text_;
@@ -56,11 +58,35 @@ int split(std::string_view line, std::vector<std::string_view>& tokens) {
   return static_cast<int>(tokens.size());
 }
 
+// The token as it appears in a message: at most 40 bytes, control bytes and bytes >= 0x80 as
+// \xHH, so a message is printable ASCII whatever the file contains.
 std::string quote(std::string_view t) {
-  std::string s(t.substr(0, 40));
+  std::string s = "'";
+  for (std::size_t i = 0; i < t.size() && i < 40; ++i) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      s += static_cast<char>(c);
+    } else {
+      char buf[5];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      s += buf;
+    }
+  }
   if (t.size() > 40) s += "...";
-  return "'" + s + "'";
+  return s + "'";
 }
+
+// Never trust a declared count for an allocation: an entry takes at least `min_bytes` bytes of
+// the file (its shortest possible line, e.g. "0 0 0" and a newline for a vertex), so at most
+// remaining / min_bytes + 1 entries can follow. Containers are reserved to that bound and grow
+// as lines are read; a count larger than the file can hold fails at the end of the file.
+std::size_t reservation(std::size_t declared, std::size_t remaining, std::size_t min_bytes) {
+  return std::min(declared, remaining / min_bytes + 1);
+}
+
+// Shortest lines: "0 0 0", 16 one-digit tokens, "0 1 2 0", "0", "0 1", "0 1 2" (plus newline).
+constexpr std::size_t kMinVertexLine = 6, kMinTetLine = 32, kMinWallLine = 8, kMinFeatureVertex = 2,
+                      kMinFeatureEdge = 4, kMinFeatureFace = 6;
 
 class Parser {
  public:
@@ -71,10 +97,11 @@ class Parser {
     f.source = name_;
     int nv = 0, nt = 0;
     if (!count("the number of vertices", nv)) return err_;
-    f.positions.resize(nv);
+    f.positions.reserve(reservation(nv, lines_.remaining(), kMinVertexLine));
     for (int v = 0; v < nv; ++v) {
       if (!expect_line("vertex " + std::to_string(v + 1) + " of " + std::to_string(nv), 3, 3))
         return err_;
+      f.positions.emplace_back();
       for (int k = 0; k < 3; ++k) {
         const ParseStatus s = parse_double(tok_[k], f.positions[v][k]);
         if (s != ParseStatus::Ok) {
@@ -84,14 +111,17 @@ class Parser {
       }
     }
     if (!count("the number of tets", nt)) return err_;
-    f.tets.resize(nt);
-    f.params.resize(4 * static_cast<std::size_t>(nt));
-    f.tet_lines.resize(nt);
+    const std::size_t tets_bound = reservation(nt, lines_.remaining(), kMinTetLine);
+    f.tets.reserve(tets_bound);
+    f.params.reserve(4 * tets_bound);
+    f.tet_lines.reserve(tets_bound);
     for (int t = 0; t < nt; ++t) {
       if (!expect_line("tet " + std::to_string(t + 1) + " of " + std::to_string(nt), 16, 16,
                        "4 vertex indices and 12 parameters"))
         return err_;
-      f.tet_lines[t] = lines_.line();
+      f.tets.emplace_back();
+      f.params.resize(f.params.size() + 4);
+      f.tet_lines.push_back(lines_.line());
       for (int i = 0; i < 4; ++i) {
         if (!index(tok_[i], nv, "vertex index", f.tets[t][i])) return err_;
         for (int j = 0; j < i; ++j) {
@@ -119,13 +149,15 @@ class Parser {
       int nw = 0;
       if (!parse_count(tok_[0], "the number of wall facets", nw)) return err_;
       f.has_walls = true;
-      f.walls.resize(nw);
-      f.wall_lines.resize(nw);
+      const std::size_t walls_bound = reservation(nw, lines_.remaining(), kMinWallLine);
+      f.walls.reserve(walls_bound);
+      f.wall_lines.reserve(walls_bound);
       for (int w = 0; w < nw; ++w) {
         if (!expect_line("wall facet " + std::to_string(w + 1) + " of " + std::to_string(nw), 4, 4,
                          "3 vertex indices and a distance"))
           return err_;
-        f.wall_lines[w] = lines_.line();
+        f.walls.emplace_back();
+        f.wall_lines.push_back(lines_.line());
         if (!triple(nv, "wall facet", f.walls[w].vertices)) return err_;
         if (parse_double(tok_[3], f.walls[w].distance) != ParseStatus::Ok)
           return fail("wall facet distance " + quote(tok_[3]) + " is not a finite number");
@@ -144,34 +176,38 @@ class Parser {
       return err_;
     f.has_features = true;
     auto& fm = f.features;
-    fm.vertices.resize(nfv);
-    fm.edges.resize(nfe);
-    fm.faces.resize(nff);
-    f.feature_vertex_lines.resize(nfv);
-    f.feature_edge_lines.resize(nfe);
-    f.feature_face_lines.resize(nff);
+    const std::size_t rest = lines_.remaining();
+    fm.vertices.reserve(reservation(nfv, rest, kMinFeatureVertex));
+    fm.edges.reserve(reservation(nfe, rest, kMinFeatureEdge));
+    fm.faces.reserve(reservation(nff, rest, kMinFeatureFace));
+    f.feature_vertex_lines.reserve(fm.vertices.capacity());
+    f.feature_edge_lines.reserve(fm.edges.capacity());
+    f.feature_face_lines.reserve(fm.faces.capacity());
     for (int i = 0; i < nfv; ++i) {
-      if (!expect_line("feature vertex " + std::to_string(i + 1) + " of " + std::to_string(nfv),
-                       1, 1, "a vertex index"))
+      if (!expect_line("feature vertex " + std::to_string(i + 1) + " of " + std::to_string(nfv), 1,
+                       1, "a vertex index"))
         return err_;
-      f.feature_vertex_lines[i] = lines_.line();
+      f.feature_vertex_lines.push_back(lines_.line());
+      fm.vertices.emplace_back();
       if (!index(tok_[0], nv, "feature vertex", fm.vertices[i])) return err_;
     }
     for (int i = 0; i < nfe; ++i) {
-      if (!expect_line("feature edge " + std::to_string(i + 1) + " of " + std::to_string(nfe), 2,
-                       2, "2 vertex indices"))
+      if (!expect_line("feature edge " + std::to_string(i + 1) + " of " + std::to_string(nfe), 2, 2,
+                       "2 vertex indices"))
         return err_;
-      f.feature_edge_lines[i] = lines_.line();
+      f.feature_edge_lines.push_back(lines_.line());
+      fm.edges.emplace_back();
       if (!index(tok_[0], nv, "feature edge vertex", fm.edges[i][0]) ||
           !index(tok_[1], nv, "feature edge vertex", fm.edges[i][1]))
         return err_;
       if (fm.edges[i][0] == fm.edges[i][1]) return fail("feature edge repeats its vertex");
     }
     for (int i = 0; i < nff; ++i) {
-      if (!expect_line("feature face " + std::to_string(i + 1) + " of " + std::to_string(nff), 3,
-                       3, "3 vertex indices"))
+      if (!expect_line("feature face " + std::to_string(i + 1) + " of " + std::to_string(nff), 3, 3,
+                       "3 vertex indices"))
         return err_;
-      f.feature_face_lines[i] = lines_.line();
+      f.feature_face_lines.push_back(lines_.line());
+      fm.faces.emplace_back();
       if (!triple(nv, "feature face", fm.faces[i])) return err_;
     }
     if (lines_.next(line)) return fail("unexpected content after the feature section");
@@ -188,8 +224,14 @@ class Parser {
   bool parse_count(std::string_view t, const std::string& what, int& out) {
     long long v = 0;
     const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (ec != std::errc() || ptr != t.data() + t.size() || v < 0 || v > 500000000) {
+    const bool integer =
+        ptr == t.data() + t.size() && (ec == std::errc() || ec == std::errc::result_out_of_range);
+    if (!integer || v < 0 || (ec != std::errc() && t[0] == '-')) {
       fail("expected " + what + " (a non-negative integer), found " + quote(t));
+      return false;
+    }
+    if (ec != std::errc() || v > kMaxHexexCount) {
+      fail(what + " " + quote(t) + " exceeds the limit of " + std::to_string(kMaxHexexCount));
       return false;
     }
     out = static_cast<int>(v);
@@ -274,7 +316,8 @@ void append_integer(std::string& out, const mpz_class& z) {
     return;
   }
   const std::size_t old = out.size();
-  out.resize(old + mpz_sizeinbase(z.get_mpz_t(), 10) + 2);  // digits (maybe one too many), sign, NUL
+  out.resize(old + mpz_sizeinbase(z.get_mpz_t(), 10) +
+             2);  // digits (maybe one too many), sign, NUL
   mpz_get_str(out.data() + old, 10, z.get_mpz_t());
   out.resize(old + std::strlen(out.data() + old));
 }
@@ -295,25 +338,9 @@ Result<HexexFile> parse_hexex(std::string_view text, const std::string& name) {
 }
 
 Result<HexexFile> read_hexex(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::Io, path + ": cannot open file");
-  // One read of the known size; streaming through an ostringstream copied the text several
-  // times (a third of the reading time of a 20 MB file).
-  std::string text;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
-  if (size >= 0) {
-    text.resize(static_cast<std::size_t>(size));
-    in.seekg(0);
-    if (!in.read(text.data(), size)) return make_error(ErrorCode::Io, path + ": read error");
-  } else {  // not seekable (a pipe): stream it
-    in.clear();
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) return make_error(ErrorCode::Io, path + ": read error");
-    text = std::move(ss).str();
-  }
-  return parse_hexex(text, path);
+  auto text = read_text_file(path);  // one read of the known size; regular files only
+  if (!text) return text.error();
+  return parse_hexex(*text, path);
 }
 
 std::string format_hexex(const HexexFile& f, const HexexWriteOptions& options) {
@@ -373,25 +400,6 @@ std::string format_hexex(const HexexFile& f, const HexexWriteOptions& options) {
 Result<bool> write_hexex(const std::string& path, const HexexFile& f,
                          const HexexWriteOptions& options) {
   return write_file_atomic(path, format_hexex(f, options));
-}
-
-Result<bool> write_file_atomic(const std::string& path, std::string_view content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::FILE* fp = std::fopen(tmp.c_str(), "wb");
-    if (!fp) return make_error(ErrorCode::Io, path + ": cannot create file");
-    const bool ok = std::fwrite(content.data(), 1, content.size(), fp) == content.size();
-    const bool closed = std::fclose(fp) == 0;
-    if (!ok || !closed) {
-      std::remove(tmp.c_str());
-      return make_error(ErrorCode::Io, path + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return make_error(ErrorCode::Io, path + ": cannot rename temporary file into place");
-  }
-  return true;
 }
 
 }  // namespace hexquant

@@ -10,8 +10,12 @@
 
 #include "core/error.h"
 #include "core/rational.h"
+#include "io/files.h"
 
 namespace hexquant {
+
+/// Largest count the reader accepts for any section (vertices, tets, walls, features).
+inline constexpr int kMaxHexexCount = 500000000;
 
 struct WallFacet {
   std::array<int, 3> vertices{};
@@ -29,7 +33,7 @@ struct FeatureMarks {
 struct HexexFile {
   std::vector<Vec3d> positions;
   std::vector<std::array<int, 4>> tets;
-  std::vector<Vec3Q> params;  // 4 per tet, in the tet's vertex order
+  std::vector<Vec3Q> params;     // 4 per tet, in the tet's vertex order
   bool rational_tokens = false;  // some parameter was written as p/q
   bool has_walls = false;
   std::vector<WallFacet> walls;
@@ -43,7 +47,9 @@ struct HexexFile {
 };
 
 /// Reads a .hexex file. Every syntax error gives ErrorCode::MalformedInput with the message
-/// "file:line: what is wrong"; a missing file gives ErrorCode::Io.
+/// "file:line: what is wrong"; a missing, unreadable or non-regular file gives ErrorCode::Io
+/// with the OS reason. Declared counts are at most kMaxHexexCount; memory is reserved only for
+/// as many entries as the rest of the file can hold.
 Result<HexexFile> read_hexex(const std::string& path);
 /// Parses .hexex text; `name` is used in messages.
 Result<HexexFile> parse_hexex(std::string_view text, const std::string& name);
@@ -54,16 +60,13 @@ struct HexexWriteOptions {
   /// gives exactly the doubles' values (a double-exact map round-trips bit-identically).
   /// Positions and wall distances are always shortest round-trip doubles (read as doubles).
   bool exact = true;
-  bool walls = true;      // write the wall section if present
-  bool features = true;   // write the feature section if present
+  bool walls = true;     // write the wall section if present
+  bool features = true;  // write the feature section if present
 };
 
 /// Writes atomically (temporary file + rename): either the whole file appears or nothing.
 Result<bool> write_hexex(const std::string& path, const HexexFile& file,
                          const HexexWriteOptions& options = {});
 std::string format_hexex(const HexexFile& file, const HexexWriteOptions& options = {});
-
-/// Writes `content` to `path` through a temporary file in the same directory and a rename.
-Result<bool> write_file_atomic(const std::string& path, std::string_view content);
 
 }  // namespace hexquant

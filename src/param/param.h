@@ -42,8 +42,8 @@ struct ParamMesh {
 };
 
 /// Builds the topology and maps walls and features onto mesh entities. Fails with
-/// MalformedInput ("file:line: ...") for wall or feature entries that are not mesh entities, and
-/// with InvalidInput for non-manifold or inconsistently oriented meshes.
+/// InvalidInput ("file:line: ...") for wall or feature entries that are not mesh entities, and
+/// for non-manifold or inconsistently oriented meshes.
 Result<ParamMesh> make_param_mesh(HexexFile file);
 /// read_hexex + make_param_mesh.
 Result<ParamMesh> load_param_mesh(const std::string& path);

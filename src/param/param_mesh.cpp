@@ -6,8 +6,10 @@
 namespace hexquant {
 namespace {
 
+// A wall or feature entry that is syntactically fine but names no mesh entity: the file is
+// well-formed, its content is wrong (invalid input, exit code 3), still with file:line.
 Error entry_error(const std::string& source, int line, const std::string& what) {
-  return make_error(ErrorCode::MalformedInput, source + ":" + std::to_string(line) + ": " + what);
+  return make_error(ErrorCode::InvalidInput, source + ":" + std::to_string(line) + ": " + what);
 }
 
 // Closure rule A of the MC brief (§2.4): an edge with a number of feature faces other than 0 or

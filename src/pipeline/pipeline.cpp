@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "core/predicates.h"
 #include "seamless/seamless.h"
 #include "trace/trace.h"
 
@@ -97,6 +98,31 @@ void extract_and_check(PipelineResult& r, const PipelineOptions& o, StageClock& 
   }
 }
 
+/// Tets of the input that are inverted or flat in 3D (exact), as an InvalidInput error.
+Result<bool> check_input_orientation(const ParamMesh& input) {
+  const TetMesh& m = input.mesh;
+  int inverted = 0, flat = 0;
+  std::vector<int> bad;
+  for (int t = 0; t < m.n_tets(); ++t) {
+    const auto& v = m.tet(t);
+    const Sign s = orient3d(m.position(v[0]), m.position(v[1]), m.position(v[2]), m.position(v[3]));
+    if (s == Sign::Positive) continue;
+    (s == Sign::Negative ? inverted : flat) += 1;
+    bad.push_back(t);
+  }
+  if (bad.empty()) return true;
+  std::string first;
+  for (std::size_t i = 0; i < bad.size() && i < 10; ++i)
+    first += (i ? ", " : "") + std::to_string(bad[i]);
+  if (bad.size() > 10) first += ", ...";
+  return make_error(ErrorCode::InvalidInput,
+                    input.source + ": " + std::to_string(inverted) + " tets inverted and " +
+                        std::to_string(flat) + " degenerate in 3D (tets " + first +
+                        "): the hex mesh would fold there (allow_inverted_input / "
+                        "--allow-inverted-input to mesh it anyway)",
+                    bad);
+}
+
 }  // namespace
 
 Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
@@ -105,6 +131,9 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
   r.quantizer = o.quantizer;
   r.input_tets = input.mesh.n_tets();
   StageClock clock(r, o.logger);
+  if (o.extract && !o.allow_inverted_input) {
+    if (auto ok = check_input_orientation(input); !ok) return ok.error();
+  }
 
   ParamAnalysis pa;
   if (o.sanitize) {
@@ -126,8 +155,13 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
   } else {
     r.scale = o.scale;
   }
-  if (!(r.scale > 0) || !std::isfinite(r.scale)) {
-    return make_error(ErrorCode::InvalidInput, input.source + ": the scale must be positive");
+  if (!(r.scale >= 0) || !std::isfinite(r.scale)) {
+    return make_error(ErrorCode::Usage, input.source + ": the scale must be a number >= 0");
+  }
+  if (r.scale == 0 && o.quantizer == Quantizer::Rounding) {
+    return make_error(ErrorCode::Usage,
+                      "scale 0 (the coarsest quantization) needs the qgp quantizer; rounding "
+                      "the map scaled by 0 has no hexes");
   }
 
   if (o.quantizer == Quantizer::Rounding) {

@@ -34,6 +34,7 @@ struct PipelineOptions {
   /// Target number of hexes N (> 0: s = cbrt(N / parametric volume), scale_for_hex_count);
   /// otherwise `scale` is used.
   double target_hexes = 0;
+  /// s >= 0; s = 0 is the coarsest quantization (the paper's headline setting; qgp only).
   double scale = 1.0;
   ArcRange range = ArcRange::Integer;
   /// Sanitize the input first (ensure_truly_seamless; only an exact check if it already is).
@@ -42,6 +43,10 @@ struct PipelineOptions {
   bool walls_from_input = false;
   /// Stop after the integer-grid map (no extraction), as `hexquant igm` does.
   bool extract = true;
+  /// The hex mesh is the image of the input's 3D tets, so an input tet that is inverted or flat
+  /// in 3D (exact orient3d <= 0) makes it fold: such input is InvalidInput (naming the tets)
+  /// when a mesh is extracted, unless this is set.
+  bool allow_inverted_input = false;
   /// Run the independent MC validator (src/mc validate) before quantizing. Default on.
   bool validate_complex = true;
   /// Count hexes with a negative scaled Jacobian as a failed check (default: reported only; a

@@ -121,7 +121,11 @@ IqpResult solve_iqp(const IntegerProgram& p, const IqpOptions& options) {
     OsiClpSolverInterface solver;
     solver.loadProblem(m, col_lo.data(), col_hi.data(), obj.data(), row_lo.data(), row_hi.data());
     for (int a = 0; a < n; ++a) solver.setInteger(a);
+    // Coin prints on stdout, which carries the CLI's JSON: every handler at log level 0 (the
+    // Osi interface, its Clp model -- presolve's Coin0505I comes from there -- and, below, the
+    // copies CbcModel makes; -slog 0 keeps CbcMain1 from raising the LP solver's level again).
     solver.messageHandler()->setLogLevel(0);
+    solver.getModelPtr()->setLogLevel(0);
 
     CbcModel model(solver);
     CbcSolverUsefulData data;
@@ -129,6 +133,9 @@ IqpResult solve_iqp(const IntegerProgram& p, const IqpOptions& options) {
     CbcMain0(model, data);
     model.setLogLevel(0);
     model.messageHandler()->setLogLevel(0);
+    model.solver()->messageHandler()->setLogLevel(0);
+    if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(model.solver()))
+      clp->getModelPtr()->setLogLevel(0);
     if (!incumbent.empty() && static_cast<int>(incumbent.size()) == n &&
         iqp_feasible(p, incumbent)) {
       // A feasible start: z at the current secant envelope.
@@ -151,8 +158,8 @@ IqpResult solve_iqp(const IntegerProgram& p, const IqpOptions& options) {
     const double remaining = std::max(0.5, options.time_limit - clock.seconds());
     const std::string sec = std::to_string(remaining);
     const std::string ratio = std::to_string(options.relative_gap);
-    const char* argv[] = {"hexquant", "-log",        "0",      "-sec", sec.c_str(),
-                          "-ratio",   ratio.c_str(), "-solve", "-quit"};
+    const char* argv[] = {"hexquant", "-log",   "0",           "-slog",  "0",    "-sec",
+                          sec.c_str(), "-ratio", ratio.c_str(), "-solve", "-quit"};
     CbcMain1(
         static_cast<int>(sizeof(argv) / sizeof(argv[0])), argv, model,
         [](CbcModel*, int) { return 0; }, data);

@@ -60,6 +60,35 @@ TEST(Rational, RejectsBadTokens) {
   EXPECT_EQ(parse_rational("-", q), ParseStatus::Garbage);
 }
 
+TEST(Rational, BoundsExponentsAndSizes) {
+  Rational q;
+  // The bounds are far beyond every double (at most 1075 bits) ...
+  EXPECT_EQ(parse_rational("1e4000", q), ParseStatus::Ok);
+  EXPECT_EQ(parse_rational("-1e-4000", q), ParseStatus::Ok);
+  EXPECT_EQ(parse_rational(exact_decimal(Rational(std::numeric_limits<double>::denorm_min())), q),
+            ParseStatus::Ok);
+  EXPECT_EQ(parse_rational(exact_decimal(Rational(std::numeric_limits<double>::max())), q),
+            ParseStatus::Ok);
+  // ... but one short token cannot ask for a 330,000-bit number any more.
+  EXPECT_EQ(parse_rational("1e99999", q), ParseStatus::TooLarge);
+  EXPECT_EQ(parse_rational("1e4001", q), ParseStatus::TooLarge);
+  EXPECT_EQ(parse_rational("1e-4001", q), ParseStatus::TooLarge);
+  EXPECT_EQ(parse_rational("1e99999999999999999999999", q), ParseStatus::TooLarge);
+  EXPECT_EQ(parse_rational("1e99999x", q), ParseStatus::Garbage);
+  // Canonical numerator and denominator: at most kMaxRationalBits bits each.
+  std::string digits(4900, '7');  // 7...7 has 4900 * log2(10) = 16277 bits
+  EXPECT_EQ(parse_rational(digits + "/3", q), ParseStatus::Ok);
+  EXPECT_EQ(parse_rational(digits + "77/3", q), ParseStatus::Ok);
+  const std::string more = digits + std::string(40, '7');  // 4940 digits: 16410 bits
+  EXPECT_EQ(parse_rational(more + "/3", q), ParseStatus::TooLarge);
+  EXPECT_EQ(parse_rational("1/" + more, q), ParseStatus::TooLarge);
+  // A long but reducible token is fine: only the canonical value counts.
+  EXPECT_EQ(parse_rational("1." + std::string(6000, '0'), q), ParseStatus::Ok);
+  EXPECT_EQ(q, 1);
+  EXPECT_EQ(parse_rational(std::string(kMaxTokenDigits + 1, '1'), q), ParseStatus::TooLarge);
+  EXPECT_NE(std::string(to_string(ParseStatus::TooLarge)).find("4000"), std::string::npos);
+}
+
 TEST(Rational, ParsesDoublesStrictly) {
   double d = 0;
   EXPECT_EQ(parse_double("1.5", d), ParseStatus::Ok);

@@ -15,6 +15,7 @@ struct Case {
   std::string file;
   int line;
   std::string message;
+  int exit_code = 2;  // 2 malformed, 3 invalid (well-formed, but names no mesh entity)
 };
 
 std::vector<Case> corpus() {
@@ -23,20 +24,25 @@ std::vector<Case> corpus() {
   std::string row;
   while (std::getline(in, row)) {
     if (row.empty() || row[0] == '#') continue;
-    const auto a = row.find('|'), b = row.find('|', a + 1);
-    out.push_back({row.substr(0, a), std::stoi(row.substr(a + 1, b - a - 1)), row.substr(b + 1)});
+    const auto a = row.find('|'), b = row.find('|', a + 1), c = row.find('|', b + 1);
+    Case k{row.substr(0, a), std::stoi(row.substr(a + 1, b - a - 1)),
+           row.substr(b + 1, c == std::string::npos ? std::string::npos : c - b - 1)};
+    if (c != std::string::npos) k.exit_code = std::stoi(row.substr(c + 1));
+    out.push_back(k);
   }
   return out;
 }
 
-TEST(Malformed, CorpusIsComplete) { EXPECT_GE(corpus().size(), 30u); }
+TEST(Malformed, CorpusIsComplete) { EXPECT_GE(corpus().size(), 40u); }
 
 TEST(Malformed, EveryFileGivesItsMessage) {
   for (const Case& c : corpus()) {
     const std::string path = test::fixture_path("malformed/" + c.file);
     const auto pm = load_param_mesh(path);
     ASSERT_FALSE(pm.ok()) << c.file << " was accepted";
-    EXPECT_EQ(pm.error().code, ErrorCode::MalformedInput) << c.file;
+    EXPECT_EQ(pm.error().code,
+              c.exit_code == 3 ? ErrorCode::InvalidInput : ErrorCode::MalformedInput)
+        << c.file;
     const std::string expect_prefix = path + ":" + std::to_string(c.line) + ": ";
     EXPECT_EQ(pm.error().message.rfind(expect_prefix, 0), 0u)
         << c.file << ": " << pm.error().message;
@@ -49,13 +55,13 @@ TEST(Malformed, CliExitsWithCodeTwoAndOneLine) {
   for (const Case& c : corpus()) {
     const std::string path = test::fixture_path("malformed/" + c.file);
     const auto r = test::run_cli({"info", path});
-    EXPECT_EQ(r.exit_code, 2) << c.file;
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.file;
     EXPECT_TRUE(r.out.empty()) << c.file;
     EXPECT_NE(r.err.find(path + ":" + std::to_string(c.line) + ": " ), std::string::npos)
         << c.file << ": " << r.err;
     const auto j = test::run_cli({"info", path, "--json"});
-    EXPECT_EQ(j.exit_code, 2);
-    EXPECT_FALSE(j.json()["ok"].get<bool>());
+    EXPECT_EQ(j.exit_code, c.exit_code) << c.file;
+    EXPECT_FALSE(j.json()["ok"].get<bool>()) << c.file;  // valid JSON, also for bytes >= 0x80
   }
 }
 
