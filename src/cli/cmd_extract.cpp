@@ -6,6 +6,7 @@
 #include "cli/extract_report.h"
 #include "extract/extract.h"
 #include "io/files.h"
+#include "pipeline/pipeline.h"
 
 namespace hexquant::cli {
 namespace {
@@ -29,6 +30,10 @@ int run_extract(const ExtractCliOptions& o) {
 
   auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
+  // Coordinates beyond +-1e100 overflow the hex mesh's measures (inverted 3D tets are accepted:
+  // the hex mesh produced is checked).
+  if (auto ok = check_meshing_input(*pm, /*allow_inverted=*/true); !ok)
+    return report_error(ok.error(), o.common);
   stage["read"] = sw.seconds();
   log.info("read " + o.input + ": " + std::to_string(pm->mesh.n_tets()) + " tets in " +
            std::to_string(stage["read"].get<double>()) + " s");

@@ -93,13 +93,14 @@ int run_compute(IgmCliOptions o) {
   }
   if (int rc = check_output_names({o.input, o.constraints}, {o.output}, o.force, o.common))
     return rc;
+  const bool scale_given = o.scale >= 0;
   if (o.constraints.empty() && !(o.hexes > 0) && o.scale < 0) o.scale = 1.0;
   OutputTransaction outputs;  // -o, committed after the report is built
   Stopwatch sw;
   auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
-  if (o.scale >= 0) {
-    if (int rc = check_scale_target(o.scale, *pm, o.common)) return rc;
+  if (o.scale >= 0 || o.hexes > 0) {  // else the scale of the path-constraint file
+    if (int rc = check_target(*pm, o.scale, scale_given, o.hexes, o.common)) return rc;
   }
   Json sanitized;
   ParamAnalysis pa;

@@ -35,9 +35,8 @@ int run_mesh(const MeshCliOptions& o) {
   if (!format) return report_error(format.error(), o.common);
   auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
-  if (o.scale >= 0) {
-    if (int rc = check_scale_target(o.scale, *pm, o.common)) return rc;
-  }
+  if (int rc = check_target(*pm, o.scale >= 0 ? o.scale : 1.0, o.scale >= 0, o.hexes, o.common))
+    return rc;
   const double read_s = sw.seconds();
   log.info("read: " + std::to_string(pm->mesh.n_tets()) + " tets from " + o.input);
 

@@ -19,7 +19,7 @@ struct QuantizeCliOptions {
   std::string input;
   ComplexCliOptions source;
   bool no_sanitize = false;
-  double scale = 1.0;
+  double scale = -1;  // < 0: not given (1)
   double hexes = 0;
   std::string range = "integer";
   double time_limit = 300;
@@ -38,9 +38,8 @@ int run_quantize(const QuantizeCliOptions& o) {
   OutputTransaction outputs;
   auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
-  if (!(o.hexes > 0)) {
-    if (int rc = check_scale_target(o.scale, *pm, o.common)) return rc;
-  }
+  if (int rc = check_target(*pm, o.scale >= 0 ? o.scale : 1.0, o.scale >= 0, o.hexes, o.common))
+    return rc;
   Json sanitized;
   if (int rc = sanitize_input(*pm, o.no_sanitize, o.common, sanitized); rc != kOk) return rc;
   if (o.source.walls_from_input && !pm->has_walls)
@@ -63,7 +62,7 @@ int run_quantize(const QuantizeCliOptions& o) {
   }
   const double seconds_complex = total.seconds();
   QuantizeOptions qo;
-  qo.scale = o.scale;
+  qo.scale = o.scale >= 0 ? o.scale : 1.0;
   qo.target_hexes = o.hexes;
   qo.range = o.range == "positive"      ? ArcRange::Positive
              : o.range == "nonnegative" ? ArcRange::NonNegative

@@ -165,14 +165,27 @@ double parametric_volume_d(const ParamMesh& pm) {
   return v;
 }
 
-int check_scale_target(double scale, const ParamMesh& pm, const CommonOptions& o) {
-  const double hexes = scale * scale * scale * std::fabs(parametric_volume_d(pm));
-  if (hexes <= kMaxHexes) return kOk;
-  return usage_error("--scale " + format_bound(scale) + " gives about " + format_bound(hexes) +
-                         " hexes on " + pm.source + " (parametric volume " +
-                         format_bound(parametric_volume_d(pm)) + "), more than the limit of " +
-                         format_bound(kMaxHexes),
-                     o);
+int check_target(const ParamMesh& pm, double scale, bool scale_given, double hexes,
+                 const CommonOptions& o) {
+  const double volume = parametric_volume_d(pm);
+  if (!std::isfinite(volume)) {
+    return report_error(
+        make_error(ErrorCode::InvalidInput,
+                   pm.source + ": the parametric volume is not finite in double "
+                               "precision (parameters beyond the range of doubles)"),
+        o);
+  }
+  if (hexes > 0) return kOk;  // <= kMaxHexes by its validator
+  const double n = scale * scale * scale * std::fabs(volume);
+  if (n <= kMaxHexes) return kOk;
+  const std::string what = std::string(scale_given ? "--scale " : "the default scale ") +
+                           format_bound(scale) + " gives about " + format_bound(n) + " hexes on " +
+                           pm.source + " (parametric volume " + format_bound(volume) +
+                           "), more than the limit of " + format_bound(kMaxHexes);
+  if (scale_given) return usage_error(what, o);
+  // Not the user's choice: the input's parametric size is beyond what the default can mesh.
+  return report_error(
+      make_error(ErrorCode::InvalidInput, what + "; give --hexes N or a smaller --scale"), o);
 }
 
 int check_output_names(const std::vector<std::string>& inputs,

@@ -78,9 +78,11 @@ Result<ParamMesh> load_input(const std::string& path);
 CLI::Validator finite_range(double lo, double hi, bool lo_open = false);
 /// Exit code 64 with a message (and the JSON error object under --json).
 int usage_error(const std::string& message, const CommonOptions& o);
-/// The expected hex count s^3 V of a scale must stay within kMaxHexes (the volume is known only
-/// after reading the input). Returns kOk or the usage error.
-int check_scale_target(double scale, const ParamMesh& pm, const CommonOptions& o);
+/// The target of a command, checked once the input (and so its parametric volume V) is known:
+/// V must be finite in doubles (else exit 3), and without a hex count the expected s^3 |V| must
+/// stay within kMaxHexes (exit 64 for a --scale the user gave, 3 for the default scale).
+int check_target(const ParamMesh& pm, double scale, bool scale_given, double hexes,
+                 const CommonOptions& o);
 /// Parametric volume of the input in doubles (a measurement, for the check above).
 double parametric_volume_d(const ParamMesh& pm);
 

@@ -98,6 +98,13 @@ void extract_and_check(PipelineResult& r, const PipelineOptions& o, StageClock& 
   }
 }
 
+std::string first_ids(const std::vector<int>& ids) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size() && i < 10; ++i)
+    s += (i ? ", " : "") + std::to_string(ids[i]);
+  return ids.size() > 10 ? s + ", ..." : s;
+}
+
 /// Tets of the input that are inverted or flat in 3D (exact), as an InvalidInput error.
 Result<bool> check_input_orientation(const ParamMesh& input) {
   const TetMesh& m = input.mesh;
@@ -111,13 +118,9 @@ Result<bool> check_input_orientation(const ParamMesh& input) {
     bad.push_back(t);
   }
   if (bad.empty()) return true;
-  std::string first;
-  for (std::size_t i = 0; i < bad.size() && i < 10; ++i)
-    first += (i ? ", " : "") + std::to_string(bad[i]);
-  if (bad.size() > 10) first += ", ...";
   return make_error(ErrorCode::InvalidInput,
                     input.source + ": " + std::to_string(inverted) + " tets inverted and " +
-                        std::to_string(flat) + " degenerate in 3D (tets " + first +
+                        std::to_string(flat) + " degenerate in 3D (tets " + first_ids(bad) +
                         "): the hex mesh would fold there (allow_inverted_input / "
                         "--allow-inverted-input to mesh it anyway)",
                     bad);
@@ -125,14 +128,36 @@ Result<bool> check_input_orientation(const ParamMesh& input) {
 
 }  // namespace
 
+Result<bool> check_meshing_input(const ParamMesh& input, bool allow_inverted) {
+  std::vector<int> far;
+  for (int v = 0; v < input.mesh.n_vertices(); ++v) {
+    const Vec3d& p = input.mesh.position(v);
+    for (int k = 0; k < 3; ++k) {
+      if (!(std::fabs(p[k]) <= kMaxMeshCoordinate)) {
+        far.push_back(v);
+        break;
+      }
+    }
+  }
+  if (!far.empty()) {
+    return make_error(ErrorCode::InvalidInput,
+                      input.source + ": " + std::to_string(far.size()) +
+                          " vertices have a coordinate beyond +-1e100 (vertices " + first_ids(far) +
+                          "): the hex mesh's volumes and Jacobians would overflow",
+                      far);
+  }
+  if (!allow_inverted) return check_input_orientation(input);
+  return true;
+}
+
 Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
   Stopwatch total;
   PipelineResult r;
   r.quantizer = o.quantizer;
   r.input_tets = input.mesh.n_tets();
   StageClock clock(r, o.logger);
-  if (o.extract && !o.allow_inverted_input) {
-    if (auto ok = check_input_orientation(input); !ok) return ok.error();
+  if (o.extract) {
+    if (auto ok = check_meshing_input(input, o.allow_inverted_input); !ok) return ok.error();
   }
 
   ParamAnalysis pa;
@@ -156,7 +181,9 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
     r.scale = o.scale;
   }
   if (!(r.scale >= 0) || !std::isfinite(r.scale)) {
-    return make_error(ErrorCode::Usage, input.source + ": the scale must be a number >= 0");
+    return make_error(ErrorCode::InvalidInput,
+                      input.source + ": no finite scale >= 0 for this target (parametric volume " +
+                          std::to_string(volume.get_d()) + ")");
   }
   if (r.scale == 0 && o.quantizer == Quantizer::Rounding) {
     return make_error(ErrorCode::Usage,

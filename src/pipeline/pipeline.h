@@ -93,6 +93,15 @@ struct PipelineResult {
   std::int64_t quantized_hexes() const;
 };
 
+/// Largest coordinate magnitude of a vertex of an input that is meshed: the cube of a coordinate
+/// difference (volumes, Jacobians of the hex mesh) must stay finite in double precision.
+inline constexpr double kMaxMeshCoordinate = 1e100;
+
+/// The input checks of meshing (run by run_pipeline when it extracts a mesh): every vertex
+/// within +-kMaxMeshCoordinate and, unless `allow_inverted`, no tet inverted or flat in 3D
+/// (exact orient3d). InvalidInput naming the first offending vertices or tets.
+Result<bool> check_meshing_input(const ParamMesh& input, bool allow_inverted);
+
 /// Runs the pipeline on `input`. Errors (Result) are for unusable input or a stage that could
 /// not run at all; a stage whose output fails its independent check ends the run with
 /// failed_stage/verdict set and the reports so far (never a silently wrong mesh).

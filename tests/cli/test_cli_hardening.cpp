@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include "support/test_support.h"
 
@@ -429,6 +431,81 @@ TEST(Hardening, MeshRefusesTetsInvertedIn3d) {
   ASSERT_TRUE(one_json_object(r));
   EXPECT_NE(r.err.find("5 tets inverted and 0 degenerate in 3D"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--allow-inverted-input"), std::string::npos);
+}
+
+// The unit box (8 vertices, 6 tets, identity map) with every 1 of the positions written as
+// `pos_one` and every 1 of the parameters as `param_one` (e.g. "1e101", "1e4").
+std::string scaled_box(const std::string& dir, const std::string& pos_one,
+                       const std::string& param_one) {
+  const std::string f = dir + "/box.hexex";
+  const auto r = run_cli({"generate", "box", "-o", f, "-q"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(slurp(f));
+  std::ostringstream out;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::vector<std::string> tok{std::istream_iterator<std::string>(ls), {}};
+    const bool position = tok.size() == 3, tet = tok.size() == 16;
+    for (std::size_t i = 0; i < tok.size(); ++i) {
+      if (tok[i] == "1" && (position || (tet && i >= 4))) tok[i] = position ? pos_one : param_one;
+      out << (i ? " " : "") << tok[i];
+    }
+    out << "\n";
+    ++n;
+  }
+  EXPECT_EQ(n, 16);
+  spit(f, out.str());
+  return f;
+}
+
+// Coordinates whose cubes overflow doubles would give infinite hex volumes and Jacobians: the
+// meshing commands refuse them as invalid input (exit 3) instead of reporting a "valid" mesh.
+TEST(Hardening, MeshingRefusesCoordinatesBeyondTheBound) {
+  const std::string dir = test::temp_dir();
+  const std::string far = scaled_box(dir, "1e101", "1");
+  for (const char* cmd : {"mesh", "extract"}) {
+    const auto r = run_cli({cmd, far, "-o", dir + "/far.mesh", "--json"});
+    EXPECT_EQ(r.exit_code, 3) << cmd << ": " << r.err;
+    ASSERT_TRUE(one_json_object(r)) << cmd;
+    EXPECT_EQ(r.json()["error_code"], "invalid-input") << r.out;
+    EXPECT_NE(r.err.find("beyond +-1e100"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/far.mesh")) << cmd;
+  }
+  // 1e100 itself is within the bound: the box still meshes to one hex.
+  const auto ok =
+      run_cli({"mesh", scaled_box(dir, "1e100", "1"), "-o", dir + "/ok.mesh", "--json"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.json()["hexes"], 1) << ok.out;
+}
+
+// A target is checked against the parametric volume once it is known: a --scale the user gave
+// is a usage error (64); the default scale giving too many hexes, or a volume beyond doubles, is
+// a property of the input (3). Nothing is written in either case.
+TEST(Hardening, TargetsBeyondTheHexBoundDependOnWhoChoseThem) {
+  const std::string dir = test::temp_dir();
+  const std::string big = scaled_box(dir, "1", "1e4");  // parametric volume 1e12
+  for (const char* cmd : {"mesh", "quantize", "igm"}) {
+    std::vector<std::string> args = {cmd, big, "--json"};
+    const std::string out = dir + (std::string(cmd) == "mesh" ? "/o.mesh" : "/o.hexex");
+    if (std::string(cmd) != "quantize") args.insert(args.end(), {"-o", out});
+    const auto dflt = run_cli(args);
+    EXPECT_EQ(dflt.exit_code, 3) << cmd << ": " << dflt.err;
+    ASSERT_TRUE(one_json_object(dflt)) << cmd;
+    EXPECT_NE(dflt.err.find("the default scale 1 gives about 1e+12 hexes"), std::string::npos)
+        << dflt.err;
+    args.insert(args.end(), {"--scale", "1"});
+    const auto given = run_cli(args);
+    EXPECT_EQ(given.exit_code, 64) << cmd << ": " << given.err;
+    ASSERT_TRUE(one_json_object(given)) << cmd;
+    EXPECT_FALSE(fs::exists(out)) << cmd;
+  }
+  const std::string inf = scaled_box(dir, "1", "1e200");  // volume 1e600: not a double
+  const auto r = run_cli({"quantize", inf, "--hexes", "1000", "--json"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  ASSERT_TRUE(one_json_object(r));
+  EXPECT_NE(r.err.find("parametric volume is not finite"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -247,6 +248,12 @@ Outcome judge(const RunResult& r, const std::vector<std::string>& expected_outpu
   return o;
 }
 
+// j[key] as a number; NaN if absent or not a number (NaN and infinities are written as null).
+double number(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : std::nan("");
+}
+
 struct Stats {
   std::map<std::string, std::map<std::string, int>> classes;  // command -> class -> count
   std::map<std::string, int> mutations;
@@ -304,11 +311,11 @@ void run_input(const Options& o, int i, const std::string& text, const fs::path&
     if (cmd == "mesh" && r.exit_code == 0 && oc.json.is_object()) {
       if (!info_ok) oc.bad.push_back("mesh exit 0 on a file that info rejects");
       if (info_ok &&
-          (info.value("inverted_3d_tets", 0) > 0 || info.value("degenerate_3d_tets", 0) > 0))
+          !(number(info, "inverted_3d_tets") == 0 && number(info, "degenerate_3d_tets") == 0))
         oc.bad.push_back("mesh exit 0 on an input with inverted or degenerate 3D tets");
-      if (oc.json.value("valid_mesh", false) != true || oc.json.value("hexes", 0) <= 0 ||
-          !(oc.json.value("hex_volume", 0.0) > 0))
-        oc.bad.push_back("mesh exit 0 without a valid mesh of positive volume");
+      if (oc.json.value("valid_mesh", false) != true || !(number(oc.json, "hexes") > 0) ||
+          !(number(oc.json, "hex_volume") > 0))
+        oc.bad.push_back("mesh exit 0 without a valid mesh of positive (finite) volume");
     }
     if (cmd == "quantize" && r.exit_code == 0 && oc.json.is_object() &&
         oc.json.value("valid", false) != true)
