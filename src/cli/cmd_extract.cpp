@@ -17,6 +17,7 @@ struct ExtractCliOptions {
   bool force = false;
   bool require_positive = false;
   int hausdorff_samples = 3;
+  std::string method = "auto";
 };
 
 int run_extract(const ExtractCliOptions& o) {
@@ -48,6 +49,9 @@ int run_extract(const ExtractCliOptions& o) {
 
   ExtractOptions eo;
   eo.force = o.force;
+  eo.method = o.method == "raster"   ? ExtractMethod::Raster
+              : o.method == "pieces" ? ExtractMethod::Pieces
+                                     : ExtractMethod::Auto;
   eo.logger = log;
   auto ex = extract_hex_mesh(*pm, pa, eo);
   if (!ex) return report_error(ex.error(), o.common);
@@ -121,6 +125,10 @@ void register_extract(CLI::App& app, Commands& commands) {
   cmd->add_flag("--force", o->force,
                 "Extract even if the input is not an integer-grid map, and write the output even "
                 "if it fails a check (the exit code still reports the failure)");
+  cmd->add_option("--method", o->method,
+                  "auto (default): the rasterizing extractor for locally injective maps, the "
+                  "defect-tolerant piece extractor otherwise; raster or pieces: that one only")
+      ->check(CLI::IsMember({"auto", "raster", "pieces"}));
   cmd->add_flag("--require-positive", o->require_positive,
                 "Also fail (exit 1) if a hex has a non-positive scaled Jacobian");
   cmd->add_option("--hausdorff-samples", o->hausdorff_samples,

@@ -34,7 +34,15 @@ namespace hexquant {
 // ---------------------------------------------------------------------------------------------
 // Extraction
 
+/// How the hex mesh is extracted. Raster: the rasterizing extractor for locally injective maps
+/// (every tet positively oriented; HexHex-style, linear, parallel). Pieces: the defect-tolerant
+/// extractor (per (tet, unit cube) pieces; bridges degenerate tets, skips cells at inverted ones).
+/// Auto: Raster when every tet is positive, Pieces otherwise or if Raster reports a failure.
+enum class ExtractMethod { Auto, Raster, Pieces };
+const char* to_string(ExtractMethod m);
+
 struct ExtractOptions {
+  ExtractMethod method = ExtractMethod::Auto;
   /// Extract even if check_integer_grid_map() fails (the result is then whatever part of the
   /// grid is consistent; cells crossing non-integer transitions are skipped and counted).
   bool force = false;
@@ -68,6 +76,10 @@ struct ExtractStats {
            skipped_cells_repeated_vertex;
   }
   IgmCheck igm;  // igm/igm.h's Def. 3 check (features not required); also when forced
+  std::string method;            // "raster" or "pieces": the extractor that produced the mesh
+  std::string raster_fallback;   // why Auto fell back from raster to pieces (empty if it did not)
+  std::int64_t grid_points = 0;  // raster: (tet, grid point) records
+  std::int64_t trace_steps = 0;  // raster: face crossings of the corner traces
   double seconds = 0;
 };
 
