@@ -351,6 +351,35 @@ TEST(Hardening, MeshWritesNoOutputWhenAnotherOutputFails) {
   EXPECT_FALSE(has_temp_files(dir));
 }
 
+// A failed check (exit 1) writes neither output; existing targets stay as they were. Rounding
+// prism-5's map at scale 0.5 leaves a boundary face unaligned, which the IGM check refuses.
+TEST(Hardening, MeshWritesNoOutputWhenACheckFails) {
+  const std::string dir = test::temp_dir();
+  const std::string in = prism(dir, "p5.hexex");
+  const std::string mesh = dir + "/m.mesh", igm = dir + "/g.hexex";
+  for (bool existing : {false, true}) {
+    if (existing) {
+      spit(mesh, "old mesh");
+      spit(igm, "old map");
+    }
+    const auto r = run_cli({"mesh", in, "--quantizer", "rounding", "--scale", "0.5", "-o", mesh,
+                            "--igm", igm, "--json", "-q"});
+    ASSERT_EQ(r.exit_code, 1) << r.err << r.out;
+    ASSERT_TRUE(one_json_object(r));
+    EXPECT_EQ(r.json()["ok"], false);
+    EXPECT_EQ(r.json()["written"], false);
+    EXPECT_EQ(r.json()["failed_stage"], "igm") << r.out;
+    if (existing) {
+      EXPECT_EQ(slurp(mesh), "old mesh");
+      EXPECT_EQ(slurp(igm), "old map");
+    } else {
+      EXPECT_FALSE(fs::exists(mesh));
+      EXPECT_FALSE(fs::exists(igm)) << "--igm written although the pipeline failed its checks";
+    }
+    EXPECT_FALSE(has_temp_files(dir));
+  }
+}
+
 TEST(Hardening, QuantizeWritesNothingWhenTheQuantizationCannotBeChecked) {
   const std::string dir = test::temp_dir();
   const std::string in = prism(dir);
