@@ -100,10 +100,7 @@ int run_command(const Command& c) {
   }
 }
 
-}  // namespace
-
-int run(int argc, char** argv) {
-  install_signal_handlers();
+int run_cli(int argc, char** argv) {
   mp_set_memory_functions(gmp_alloc, gmp_realloc, gmp_free);
   g_json_requested = json_in_args(argc, argv);
   CLI::App app{
@@ -123,6 +120,7 @@ int run(int argc, char** argv) {
   register_quantize(app, commands);
   register_igm(app, commands);
   register_mesh(app, commands);
+  set_activity("parsing the command line");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -149,6 +147,23 @@ int run(int argc, char** argv) {
     return run_command(c);
   }
   return kUsage;
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+  install_signal_handlers();
+  // Commands catch their own exceptions (run_command); this also covers the parsing and the
+  // registration of the options, so no exception ever ends the process in std::terminate.
+  try {
+    return run_cli(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return unexpected_failure("out of memory while " + activity());
+  } catch (const std::exception& e) {
+    return unexpected_failure("internal error while " + activity() + ": " + e.what());
+  } catch (...) {
+    return unexpected_failure("internal error while " + activity() + " (unknown exception)");
+  }
 }
 
 }  // namespace hexquant::cli
