@@ -43,6 +43,7 @@ struct Options {
   double timeout = 30;
   long mem_mb = 4096;
   int only = -1;
+  double max_seconds = 0;  // > 0: start no new input after this many seconds (a time budget)
   std::vector<std::string> commands = {"info", "mesh", "quantize"};
   bool verbose = false;
 };
@@ -353,6 +354,8 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.timeout = std::atof(next().c_str());
     else if (a == "--mem")
       o.mem_mb = std::atol(next().c_str());
+    else if (a == "--max-seconds")
+      o.max_seconds = std::atof(next().c_str());
     else if (a == "--only")
       o.only = std::atoi(next().c_str());
     else if (a == "-v")
@@ -409,6 +412,10 @@ int main(int argc, char** argv) {
   Stats st;
   for (int i = 0; i < o.count; ++i) {
     if (o.only >= 0 && i != o.only) continue;
+    if (o.max_seconds > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+            o.max_seconds)
+      break;  // the summary below reports how many inputs ran
     // Each input's mutations depend only on (seed, i): --only i reproduces one case.
     Mutator mut(o.seed * 0x9e3779b97f4a7c15ull + static_cast<std::uint64_t>(i));
     const std::string& seed = seeds[static_cast<std::size_t>(i) % seeds.size()];
