@@ -11,6 +11,7 @@
 #include "cli/igm_report.h"
 #include "cli/optimize_report.h"
 #include "cli/render_png.h"
+#include "io/files.h"
 #include "pipeline/pipeline.h"
 
 namespace hexquant::cli {
@@ -24,7 +25,7 @@ struct MeshCliOptions {
   double coarsest_max = 20000;
   std::string range = "integer", quantizer = "qgp", igm_method = "auto";
   bool walls_from_input = false, no_sanitize = false, keep_invalid = false;
-  bool require_positive = false, no_optimize = false;
+  bool require_positive = false, no_optimize = false, force = false, allow_inverted_input = false;
   double time_limit = 300, hausdorff_accuracy = 0.01;
   PngCliOptions png;
 };
@@ -96,11 +97,15 @@ Result<PipelineResult> run_coarsest(const ParamMesh& pm, const PipelineOptions& 
 int run_mesh(const MeshCliOptions& o) {
   Stopwatch total, sw;
   const Logger log = o.common.logger();
+  if (int rc = check_output_names({o.input}, {o.output, o.igm_output}, o.force, o.common))
+    return rc;
   auto format = hex_format_for(o.output);
   if (!format) return report_error(format.error(), o.common);
   if (auto p = check_png_options(o.png); !p) return report_error(p.error(), o.common);
-  auto pm = load_param_mesh(o.input);
+  auto pm = load_input(o.input);
   if (!pm) return report_error(pm.error(), o.common);
+  if (int rc = check_target(*pm, o.scale >= 0 ? o.scale : 1.0, o.scale >= 0, o.hexes, o.common))
+    return rc;
   const double read_s = sw.seconds();
   log.info("read: " + std::to_string(pm->mesh.n_tets()) + " tets from " + o.input);
 
@@ -108,6 +113,7 @@ int run_mesh(const MeshCliOptions& o) {
   po.quantizer = o.quantizer == "rounding" ? Quantizer::Rounding : Quantizer::Qgp;
   po.target_hexes = o.hexes;
   po.scale = o.scale >= 0 ? o.scale : 1.0;
+  po.allow_inverted_input = o.allow_inverted_input;
   po.range = parse_range(o.range);
   po.sanitize = !o.no_sanitize;
   po.walls_from_input = o.walls_from_input;
@@ -123,6 +129,9 @@ int run_mesh(const MeshCliOptions& o) {
                       : run_pipeline(std::move(*pm), po);
   if (!r) return report_error(r.error(), o.common);
 
+  // Every output of the command is staged here and committed together after the report is
+  // built: a failed check (without --keep-invalid) or a failed write leaves nothing behind.
+  OutputTransaction outputs;
   bool written = false;
   double write_s = 0;
   sw.reset();
@@ -134,18 +143,20 @@ int run_mesh(const MeshCliOptions& o) {
       if (!p) return report_error(p.error(), o.common);
       png = std::move(*p);
     }
+    set_activity("writing " + o.output);
     if (auto w = write_hex_mesh(o.output, *r->mesh); !w) return report_error(w.error(), o.common);
     if (!o.png.path.empty()) {
+      set_activity("writing " + o.png.path);
       if (auto w = write_file_atomic(o.png.path, png); !w) return report_error(w.error(), o.common);
       log.info("write: " + o.png.path);
     }
+    if (!o.igm_output.empty() && r->igm) {
+      set_activity("writing " + o.igm_output);
+      auto w = write_hexex(o.igm_output, to_hexex(r->igm->map));
+      if (!w) return report_error(w.error(), o.common);
+    }
     written = true;
     write_s = sw.seconds();
-    log.info("write: " + o.output);
-  }
-  if (!o.igm_output.empty() && r->igm) {
-    auto w = write_hexex(o.igm_output, to_hexex(r->igm->map));
-    if (!w) return report_error(w.error(), o.common);
   }
 
   Json j = Json::object();
@@ -240,6 +251,8 @@ int run_mesh(const MeshCliOptions& o) {
   j["stage_seconds"] = stages;
   j["seconds"] = total.seconds();
 
+  if (auto c = outputs.commit(); !c) return report_error(c.error(), o.common);
+  if (written) log.info("write: " + o.output + (o.igm_output.empty() ? "" : ", " + o.igm_output));
   if (o.common.json) {
     print_json(j);
   } else if (r->mesh && r->mesh_report) {
@@ -265,16 +278,15 @@ void register_mesh(CLI::App& app, Commands& commands) {
       "The whole pipeline: seamless map -> motorcycle complex -> quantization -> integer-grid "
       "map -> hex mesh, every stage checked (exit 0 only if the mesh passed every check)");
   cmd->add_option("IN", o->input, "Input .hexex file (tet mesh + seamless parametrization)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("-o,--output", o->output, "Output hex mesh (.mesh, .vtk or .ovm)")->required();
   cmd->add_option("--hexes", o->hexes,
-                  "Target number of hexes N (scale s = cbrt(N / parametric volume))")
-      ->check(CLI::PositiveNumber);
+                  "Target number of hexes N (scale s = cbrt(N / parametric volume)), at most 1e9")
+      ->check(finite_range(0, kMaxHexes, /*lo_open=*/true));
   auto* scale = cmd->add_option("--scale", o->scale,
-                                "Scale s of the parametrization (default 1; 0: the coarsest "
+                                "Scale s >= 0 of the parametrization (default 1; 0: the coarsest "
                                 "quantization, target lengths 0 in objective (9), qgp only)")
-                    ->check(CLI::NonNegativeNumber)
+                    ->check(finite_range(0, kMaxScale))
                     ->excludes("--hexes");
   cmd->add_flag("--coarsest", o->coarsest,
                 "The coarsest hex mesh passing every check: s = 0 first, then the smallest "
@@ -302,7 +314,7 @@ void register_mesh(CLI::App& app, Commands& commands) {
   cmd->add_flag("--no-sanitize", o->no_sanitize,
                 "Require an exactly seamless input instead of sanitizing it first");
   cmd->add_option("--time-limit", o->time_limit, "Seconds for the quantization's IQP solves")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(0, kMaxSeconds, /*lo_open=*/true));
   cmd->add_flag("--require-positive", o->require_positive,
                 "Count hexes with a negative scaled Jacobian as a failed check (default: warn)");
   cmd->add_flag("--no-optimize", o->no_optimize,
@@ -311,9 +323,14 @@ void register_mesh(CLI::App& app, Commands& commands) {
   cmd->add_option("--hausdorff-accuracy", o->hausdorff_accuracy,
                   "Relative accuracy of the reported Hausdorff distance (default 0.01)")
       ->check(CLI::Range(1e-6, 1.0));
-  cmd->add_option("--igm", o->igm_output, "Also write the integer-grid map (.hexex)");
+  cmd->add_option("--igm", o->igm_output,
+                  "Also write the integer-grid map (.hexex), together with the mesh");
   cmd->add_flag("--keep-invalid", o->keep_invalid,
-                "Write the hex mesh even if a check failed (exit code stays 1)");
+                "Write the hex mesh (and --igm) even if a check failed (exit code stays 1)");
+  cmd->add_flag("--allow-inverted-input", o->allow_inverted_input,
+                "Mesh an input with tets that are inverted or flat in 3D (refused with exit code "
+                "3 otherwise: the hex mesh would fold there)");
+  add_force(cmd, o->force);
   add_png_options(cmd, o->png);
   add_common(cmd, o->common);
   commands.push_back({cmd, [o] { return run_mesh(*o); }});

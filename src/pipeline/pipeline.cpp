@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "core/predicates.h"
 #include "seamless/seamless.h"
 #include "trace/trace.h"
 
@@ -216,7 +217,57 @@ Result<IgmResult> blockwise_map(const TracedComplex& c, const PipelineOptions& o
   return std::move(b->igm);
 }
 
+std::string first_ids(const std::vector<int>& ids) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size() && i < 10; ++i)
+    s += (i ? ", " : "") + std::to_string(ids[i]);
+  return ids.size() > 10 ? s + ", ..." : s;
+}
+
+/// Tets of the input that are inverted or flat in 3D (exact), as an InvalidInput error.
+Result<bool> check_input_orientation(const ParamMesh& input) {
+  const TetMesh& m = input.mesh;
+  int inverted = 0, flat = 0;
+  std::vector<int> bad;
+  for (int t = 0; t < m.n_tets(); ++t) {
+    const auto& v = m.tet(t);
+    const Sign s = orient3d(m.position(v[0]), m.position(v[1]), m.position(v[2]), m.position(v[3]));
+    if (s == Sign::Positive) continue;
+    (s == Sign::Negative ? inverted : flat) += 1;
+    bad.push_back(t);
+  }
+  if (bad.empty()) return true;
+  return make_error(ErrorCode::InvalidInput,
+                    input.source + ": " + std::to_string(inverted) + " tets inverted and " +
+                        std::to_string(flat) + " degenerate in 3D (tets " + first_ids(bad) +
+                        "): the hex mesh would fold there (allow_inverted_input / "
+                        "--allow-inverted-input to mesh it anyway)",
+                    bad);
+}
+
 }  // namespace
+
+Result<bool> check_meshing_input(const ParamMesh& input, bool allow_inverted) {
+  std::vector<int> far;
+  for (int v = 0; v < input.mesh.n_vertices(); ++v) {
+    const Vec3d& p = input.mesh.position(v);
+    for (int k = 0; k < 3; ++k) {
+      if (!(std::fabs(p[k]) <= kMaxMeshCoordinate)) {
+        far.push_back(v);
+        break;
+      }
+    }
+  }
+  if (!far.empty()) {
+    return make_error(ErrorCode::InvalidInput,
+                      input.source + ": " + std::to_string(far.size()) +
+                          " vertices have a coordinate beyond +-1e100 (vertices " + first_ids(far) +
+                          "): the hex mesh's volumes and Jacobians would overflow",
+                      far);
+  }
+  if (!allow_inverted) return check_input_orientation(input);
+  return true;
+}
 
 Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
   Stopwatch total;
@@ -224,6 +275,9 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
   r.quantizer = o.quantizer;
   r.input_tets = input.mesh.n_tets();
   StageClock clock(r, o.logger);
+  if (o.extract) {
+    if (auto ok = check_meshing_input(input, o.allow_inverted_input); !ok) return ok.error();
+  }
 
   ParamAnalysis pa;
   if (o.sanitize) {
@@ -245,14 +299,15 @@ Result<PipelineResult> run_pipeline(ParamMesh input, const PipelineOptions& o) {
   } else {
     r.scale = o.scale;
   }
-  // s = 0 (all target lengths 0 in objective (9): the coarsest quantization) needs a quantizer
-  // that optimizes lengths; rounding a map scaled by 0 is meaningless.
-  const bool zero_ok = o.quantizer == Quantizer::Qgp && r.scale == 0;
-  if (!(r.scale > 0 || zero_ok) || !std::isfinite(r.scale)) {
+  if (!(r.scale >= 0) || !std::isfinite(r.scale)) {
     return make_error(ErrorCode::InvalidInput,
-                      input.source + (o.quantizer == Quantizer::Qgp
-                                          ? ": the scale must not be negative"
-                                          : ": the scale must be positive for rounding"));
+                      input.source + ": no finite scale >= 0 for this target (parametric volume " +
+                          std::to_string(volume.get_d()) + ")");
+  }
+  if (r.scale == 0 && o.quantizer == Quantizer::Rounding) {
+    return make_error(ErrorCode::Usage,
+                      "scale 0 (the coarsest quantization) needs the qgp quantizer; rounding "
+                      "the map scaled by 0 has no hexes");
   }
 
   if (o.quantizer == Quantizer::Rounding) {

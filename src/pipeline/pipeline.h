@@ -45,7 +45,8 @@ struct PipelineOptions {
   /// Target number of hexes N (> 0: s = cbrt(N / parametric volume), scale_for_hex_count);
   /// otherwise `scale` is used.
   double target_hexes = 0;
-  double scale = 1.0;  // s >= 0; s = 0 (qgp only) asks for the coarsest valid quantization
+  /// s >= 0; s = 0 is the coarsest quantization (the paper's headline setting; qgp only).
+  double scale = 1.0;
   ArcRange range = ArcRange::Integer;
   /// Sanitize the input first (ensure_truly_seamless; only an exact check if it already is).
   bool sanitize = true;
@@ -59,6 +60,10 @@ struct PipelineOptions {
   /// otherwise 1.
   int density = 1;
   double density_target_hexes = 0;
+  /// The hex mesh is the image of the input's 3D tets, so an input tet that is inverted or flat
+  /// in 3D (exact orient3d <= 0) makes it fold: such input is InvalidInput (naming the tets)
+  /// when a mesh is extracted, unless this is set.
+  bool allow_inverted_input = false;
   /// Run the independent MC validator (src/mc validate) before quantizing. Default on.
   bool validate_complex = true;
   /// Count hexes with a negative scaled Jacobian as a failed check (default: reported only; a
@@ -124,6 +129,15 @@ struct PipelineResult {
   /// quantized volume (qgp) or the rounded map's volume; -1 if not reached.
   std::int64_t quantized_hexes() const;
 };
+
+/// Largest coordinate magnitude of a vertex of an input that is meshed: the cube of a coordinate
+/// difference (volumes, Jacobians of the hex mesh) must stay finite in double precision.
+inline constexpr double kMaxMeshCoordinate = 1e100;
+
+/// The input checks of meshing (run by run_pipeline when it extracts a mesh): every vertex
+/// within +-kMaxMeshCoordinate and, unless `allow_inverted`, no tet inverted or flat in 3D
+/// (exact orient3d). InvalidInput naming the first offending vertices or tets.
+Result<bool> check_meshing_input(const ParamMesh& input, bool allow_inverted);
 
 /// Runs the pipeline on `input`. Errors (Result) are for unusable input or a stage that could
 /// not run at all; a stage whose output fails its independent check ends the run with

@@ -433,6 +433,9 @@ IqpResult solve_milp(const IntegerProgram& p, const IqpOptions& options) {
     solver.loadProblem(m, col_lo.data(), col_hi.data(), obj.data(), row_lo.data(), row_hi.data());
     for (int a = 0; a < n; ++a) solver.setInteger(a);
     for (int c = 2 * n; c < n_cols; ++c) solver.setInteger(c);
+    // Coin prints on stdout, which carries the CLI's JSON: every handler at log level 0 (the
+    // Osi interface, its Clp model -- presolve's Coin0505I comes from there -- and, below, the
+    // copies CbcModel makes; -slog 0 keeps CbcMain1 from raising the LP solver's level again).
     solver.messageHandler()->setLogLevel(0);
     solver.getModelPtr()->setLogLevel(0);
 
@@ -442,6 +445,9 @@ IqpResult solve_milp(const IntegerProgram& p, const IqpOptions& options) {
     CbcMain0(model, data);
     model.setLogLevel(0);
     model.messageHandler()->setLogLevel(0);
+    model.solver()->messageHandler()->setLogLevel(0);
+    if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(model.solver()))
+      clp->getModelPtr()->setLogLevel(0);
     if (!incumbent.empty() && static_cast<int>(incumbent.size()) == n &&
         iqp_feasible(p, incumbent)) {
       // A feasible start: z at the current secant envelope.
