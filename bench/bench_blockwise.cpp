@@ -99,7 +99,7 @@ MethodRun run_global(const TracedComplex& c, const Quantization& q, const Option
   }
   IgmOptions io;
   io.scale = scale_for_hex_count(static_cast<double>(q.hexes), c.analysis.parametric_volume);
-  io.injectivity.barrier_outer_iterations = o.barrier_iterations;
+  io.injectivity.untangle_rounds = o.barrier_iterations;  // the untangler's eps rounds
   auto igm = compute_integer_grid_map(c.mesh, c.analysis, *pcs, io);
   m.seconds = cpu_seconds() - c0;
   if (!igm) {
