@@ -211,7 +211,9 @@ int run_compute(IgmCliOptions o) {
   j["energy"] = r.energy;
   j["stiffening_iterations"] = r.stiffening_iterations;
   const Json method = igm_method_json(r);
-  for (const auto& [k, v] : method.items()) j[k] = v;
+  // The global solver's own "method" (untangled / refined ...) must not overwrite which method
+  // produced the map.
+  for (const auto& [k, v] : method.items()) j[k == "method" ? "global_method" : k] = v;
   j["integer_unknowns"] = r.integer_unknowns;
   j["rounding_batches"] = r.rounding_batches;
   j["non_integer_dependents"] = r.non_integer_dependents;

@@ -29,8 +29,11 @@ void expect_valid_map(const std::vector<std::string>& generate_args, const std::
   const auto j = r.json();
   EXPECT_TRUE(j["valid_igm"].get<bool>()) << j["check"].dump();
   EXPECT_EQ(j["hexes"].get<long>(), j["quantization"]["quantized_hexes"].get<long>());
-  EXPECT_TRUE(j["method"] == "global" || j["method"] == "refined");
-  EXPECT_EQ(j["method"] == "refined", j["tets_added"].get<int>() > 0);
+  // method: which map the pipeline took (global / blockwise); global_method: how the global one
+  // was obtained (global, or refined when tets were split).
+  EXPECT_TRUE(j["method"] == "global" || j["method"] == "blockwise");
+  EXPECT_TRUE(j["global_method"] == "global" || j["global_method"] == "refined");
+  EXPECT_EQ(j["global_method"] == "refined", j["tets_added"].get<int>() > 0);
   EXPECT_TRUE(j["untangle"].contains("ran"));
   if (j["untangle"]["ran"].get<bool>()) {
     EXPECT_FALSE(j["untangle"]["eps_schedule"].empty());

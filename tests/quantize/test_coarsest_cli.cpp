@@ -57,7 +57,7 @@ TEST(MeshCoarsest, ScaleZeroIsRefusedForRoundingAndCoarsestExcludesAScale) {
   const std::string in = l_shape();
   const auto r = test::run_cli({"mesh", in, "-o", test::temp_dir() + "/lr.mesh", "--scale", "0",
                                 "--quantizer", "rounding", "--json", "-q"});
-  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.exit_code, 64);  // an option combination that cannot work: usage
   EXPECT_FALSE(r.json()["ok"].get<bool>());
   const auto u = test::run_cli({"mesh", in, "-o", test::temp_dir() + "/lu.mesh", "--coarsest",
                                 "--scale", "1", "--json", "-q"});
