@@ -10,29 +10,13 @@
 #include "extract/extract.h"
 #include "generate/generate.h"
 #include "hexmesh/hexmesh.h"
+#include "support/hex_grid.h"
 #include "support/test_support.h"
 
 namespace hexquant {
 namespace {
 
-HexMesh grid(int nx, int ny, int nz) {
-  HexMesh m;
-  auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i)
-        m.vertices.push_back({i + 0.1 * std::sin(0.7 * j + 0.3 * k), j / 3.0 + 0.05 * i * i,
-                              k * std::sqrt(2.0) + 0.01 * i * j});
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        std::array<int, 8> h;
-        for (int c = 0; c < 8; ++c)
-          h[c] = id(i + kHexCorner[c][0], j + kHexCorner[c][1], k + kHexCorner[c][2]);
-        m.hexes.push_back(h);
-      }
-  return m;
-}
+HexMesh grid(int nx, int ny, int nz) { return test::hex_grid(nx, ny, nz, /*bent=*/true); }
 
 GeneratedShape generated(GenerateOptions g) {
   auto s = generate(g);

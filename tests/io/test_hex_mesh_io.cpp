@@ -9,31 +9,13 @@
 #include <set>
 
 #include "io/hex_mesh_io.h"
+#include "support/hex_grid.h"
 #include "support/test_support.h"
 
 namespace hexquant {
 namespace {
 
-// An nx x ny x nz grid of hexes on a smoothly bent lattice (coordinates that are not short
-// decimals, so bitwise round trips are meaningful).
-HexMesh bent_grid(int nx, int ny, int nz) {
-  HexMesh m;
-  auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i)
-        m.vertices.push_back({i + 0.1 * std::sin(0.7 * j + 0.3 * k), j / 3.0 + 0.05 * i * i,
-                              k * std::sqrt(2.0) + 0.01 * i * j});
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        std::array<int, 8> h;
-        for (int c = 0; c < 8; ++c)
-          h[c] = id(i + kHexCorner[c][0], j + kHexCorner[c][1], k + kHexCorner[c][2]);
-        m.hexes.push_back(h);
-      }
-  return m;
-}
+HexMesh bent_grid(int nx, int ny, int nz) { return test::hex_grid(nx, ny, nz, /*bent=*/true); }
 
 // The six faces as oriented cycles, each rotated to start at its smallest vertex: two corner
 // orders describe the same oriented hexahedron iff these sets agree.

@@ -11,28 +11,13 @@
 #include <sstream>
 
 #include "render/render.h"
+#include "support/hex_grid.h"
 #include "support/test_support.h"
 
 namespace hexquant {
 namespace {
 
-/// An nx x ny x nz grid of unit cubes (HexMesh corner order), vertices at integer points.
-HexMesh grid_mesh(int nx, int ny, int nz) {
-  HexMesh m;
-  auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) m.vertices.push_back({double(i), double(j), double(k)});
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        std::array<int, 8> h;
-        for (int c = 0; c < 8; ++c)
-          h[c] = id(i + kHexCorner[c][0], j + kHexCorner[c][1], k + kHexCorner[c][2]);
-        m.hexes.push_back(h);
-      }
-  return m;
-}
+HexMesh grid_mesh(int nx, int ny, int nz) { return test::hex_grid(nx, ny, nz, /*bent=*/false); }
 
 /// Square picture, no legend or caption, so the fitted scene fills [margin, size - margin)^2.
 RenderOptions bare(int size, int margin, const char* view) {
