@@ -29,7 +29,7 @@ hexquant_add_stage(extract SOURCES extract/extract.cpp extract/quality.cpp
   extract/raster_geom.cpp extract/raster.cpp extract/raster_cells.cpp
   DEPS hexquant::igm TBB::tbb)
 hexquant_add_stage(hexmesh SOURCES hexmesh/topology.cpp hexmesh/induce.cpp hexmesh/base_complex.cpp
-  DEPS hexquant::param)
+  hexmesh/centres.cpp DEPS hexquant::param PkgConfig::CBC)
 hexquant_add_stage(quantize SOURCES quantize/integer_program.cpp quantize/qchart.cpp quantize/linear_form.cpp
   quantize/entities.cpp quantize/separation.cpp quantize/topology.cpp quantize/validity.cpp
   quantize/quantize.cpp quantize/path_constraints.cpp DEPS hexquant::mc PkgConfig::CBC)

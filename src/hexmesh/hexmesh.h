@@ -76,7 +76,9 @@ Result<bool> check_hex_geometry(const HexMesh& m, const HexTopology& topo,
 
 /// The seamless map induced by a hex mesh (Sec. 1.1): every hex is its own chart, the unit cube,
 /// split into 24 tets (corner, corner, cell centre, face centre for each of the 4 edges of each
-/// face); face and cell centres sit at the bilinear/trilinear centres (averages of the corners).
+/// face); face and cell centres sit at the bilinear/trilinear centres (averages of the corners),
+/// except in a hex where that split has a tet that is not positive: there the centres move into
+/// the kernel of the triangles around them (their parameters stay 1/2; only 3D changes).
 /// The split needs no agreement between neighbours, and parameters are exact (0, 1/2, 1), so the
 /// transitions across every quad are exactly the cube-group rotation plus integer translation
 /// given by the shared corners.
@@ -85,6 +87,7 @@ struct InducedMap {
   std::vector<int> hex_vertex_of;  // tet-mesh vertex -> hex-mesh vertex (-1 for centres)
   int face_centre_offset = 0;      // tet vertex of quad q's centre: face_centre_offset + q
   int cell_centre_offset = 0;      // tet vertex of hex h's centre: cell_centre_offset + h
+  int moved_centres = 0;           // centres moved off the corner average (see below)
 };
 /// Builds the map and checks it: every tet positive in 3D (exact; else InvalidInput naming the
 /// hex), and the exact analysis must find the map seamless with every tet positive and singular

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "core/predicates.h"
+#include "hexmesh/centres.h"
 #include "hexmesh/hexmesh.h"
 
 namespace hexquant {
@@ -80,19 +81,14 @@ Result<InducedMap> induce_seamless_map(const HexMesh& m, const HexTopology& t,
   im.hex_vertex_of.assign(pos.size(), -1);
   for (int v = 0; v < m.n_vertices(); ++v)
     if (tet_vertex[v] >= 0) im.hex_vertex_of[tet_vertex[v]] = v;
-  // Centres: the bilinear centre of a quad and the trilinear centre of a hex.
+  // Centres: the bilinear centre of a quad and the trilinear centre of a hex, moved only where
+  // that split has a tet that is not positive (centres.h).
+  SplitCentres centres = place_split_centres(m, t);
+  im.moved_centres = centres.moved_faces + centres.moved_cells;
   im.face_centre_offset = static_cast<int>(pos.size());
-  for (const auto& q : t.quad_vertices) {
-    Vec3d c{0, 0, 0};
-    for (int v : q) c += m.vertices[v];
-    pos.push_back(0.25 * c);
-  }
+  pos.insert(pos.end(), centres.face.begin(), centres.face.end());
   im.cell_centre_offset = static_cast<int>(pos.size());
-  for (const auto& h : m.hexes) {
-    Vec3d c{0, 0, 0};
-    for (int v : h) c += m.vertices[v];
-    pos.push_back(0.125 * c);
-  }
+  pos.insert(pos.end(), centres.cell.begin(), centres.cell.end());
   im.hex_vertex_of.resize(pos.size(), -1);
 
   std::vector<Tet> tets;
@@ -110,11 +106,12 @@ Result<InducedMap> induce_seamless_map(const HexMesh& m, const HexTopology& t,
         const int c0 = kHexFace[f][i], c1 = kHexFace[f][(i + 1) % 4];
         const Tet tet{tet_vertex[m.hexes[h][c0]], tet_vertex[m.hexes[h][c1]], cc, fc};
         if (orient3d(pos[tet[0]], pos[tet[1]], pos[tet[2]], pos[tet[3]]) != Sign::Positive) {
-          return make_error(ErrorCode::InvalidInput,
-                            where.at(h) + ": tet " + std::to_string(4 * f + i) +
-                                " of its 24-tet split (face " + std::to_string(f) +
-                                ") is not positive in 3D: the hex is too distorted to induce a "
-                                "map (exact test)");
+          return make_error(
+              ErrorCode::InvalidInput,
+              where.at(h) + ": tet " + std::to_string(4 * f + i) + " of its 24-tet split (face " +
+                  std::to_string(f) +
+                  ") is not positive in 3D for any centre found: the hex is too distorted "
+                  "to induce a map (exact test)");
         }
         tets.push_back(tet);
         chart.push_back(corner_param(c0));

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/predicates.h"
 #include "extract/extract.h"
 #include "generate/generate.h"
 #include "hexmesh/hexmesh.h"
@@ -16,7 +17,9 @@
 namespace hexquant {
 namespace {
 
-HexMesh grid(int nx, int ny, int nz) { return test::hex_grid(nx, ny, nz, /*bent=*/true); }
+HexMesh grid(int nx, int ny, int nz) {
+  return test::hex_grid(nx, ny, nz, /*bent=*/true);
+}
 
 GeneratedShape generated(GenerateOptions g) {
   auto s = generate(g);
@@ -310,12 +313,70 @@ TEST(HexMeshInvalid, NonManifoldAndNonConforming) {
   expect_invalid(three, "shared by 3 hexes");
 }
 
-TEST(HexMeshInvalid, InducedMapRefusesSplitsThatAreNotPositive) {
-  // Positive Jacobian determinant at all 8 corners, yet a tet of the face-centre split is not
-  // positive (found by a random search over eighths, so every coordinate is an exact double).
+// Non-positive tets of the 24-tet split with the centres at the corner averages (the split as
+// the brief describes it), counted here independently of src/hexmesh/centres.cpp.
+int nonpositive_average_split_tets(const HexMesh& m) {
+  int n = 0;
+  for (const auto& h : m.hexes) {
+    Vec3d cc{0, 0, 0};
+    for (int v : h) cc += m.vertices[v];
+    cc = 0.125 * cc;
+    for (const auto& f : kHexFace) {
+      Vec3d fc{0, 0, 0};
+      for (int c : f) fc += m.vertices[h[c]];
+      fc = 0.25 * fc;
+      for (int i = 0; i < 4; ++i)
+        n += orient3d(m.vertices[h[f[i]]], m.vertices[h[f[(i + 1) % 4]]], cc, fc) == Sign::Positive
+                 ? 0
+                 : 1;
+    }
+  }
+  return n;
+}
+
+TEST(HexMeshInducedMap, DistortedHexGetsItsCentresInTheKernel) {
+  // Positive Jacobian determinant at all 8 corners, yet a tet of the split through the corner
+  // averages is not positive (found by a random search over eighths, so every coordinate is an
+  // exact double). The centres' parameters are fixed, their 3D positions are not: moved into
+  // the kernel of the triangles around them, every tet is positive and the map is induced.
   HexMesh m;
   m.vertices = {{0, -0.375, 0.5}, {1.25, 0, 0},   {0.625, 1, 0},     {-0.25, 1, 0.5},
                 {0, 0.625, 1.25}, {0.5, -0.5, 1}, {1, 0.625, 1.125}, {0.25, 1, 0.5}};
+  m.hexes = {{0, 1, 2, 3, 4, 5, 6, 7}};
+  auto t = build_hex_topology(m);
+  ASSERT_TRUE(t.ok()) << t.error().message;
+  ASSERT_TRUE(check_hex_geometry(m, *t).ok());
+  ASSERT_GT(nonpositive_average_split_tets(m), 0);
+  auto im = induce_seamless_map(m, *t, HexLocator{"x.mesh", {7}});
+  ASSERT_TRUE(im.ok()) << im.error().message;
+  EXPECT_GT(im->moved_centres, 0);
+  const TetMesh& tm = im->map.mesh;
+  ASSERT_EQ(tm.n_tets(), 24);
+  for (int k = 0; k < tm.n_tets(); ++k) {
+    const Tet& v = tm.tet(k);
+    EXPECT_EQ(orient3d(tm.position(v[0]), tm.position(v[1]), tm.position(v[2]), tm.position(v[3])),
+              Sign::Positive)
+        << "tet " << k;
+  }
+  // The corners keep their positions; only the extra vertices may move.
+  for (int v = 0; v < 8; ++v) EXPECT_EQ(tm.position(v), m.vertices[v]);
+}
+
+TEST(HexMeshInducedMap, RegularHexesKeepTheirAverageCentres) {
+  const HexMesh m = grid(2, 2, 1);
+  auto t = build_hex_topology(m);
+  ASSERT_TRUE(t.ok());
+  ASSERT_EQ(nonpositive_average_split_tets(m), 0);
+  auto im = induce_seamless_map(m, *t);
+  ASSERT_TRUE(im.ok()) << im.error().message;
+  EXPECT_EQ(im->moved_centres, 0);
+}
+
+TEST(HexMeshInvalid, InducedMapRefusesSplitsThatAreNotPositive) {
+  // A mirrored cube: every split tet is negative and no centre inside the cube's faces can
+  // help (the kernel of the reversed triangles is empty).
+  HexMesh m;
+  for (const auto& c : kHexCorner) m.vertices.push_back({1.0 * c[0], 1.0 * c[1], -1.0 * c[2]});
   m.hexes = {{0, 1, 2, 3, 4, 5, 6, 7}};
   auto t = build_hex_topology(m);
   ASSERT_TRUE(t.ok()) << t.error().message;
