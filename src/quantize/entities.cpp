@@ -88,10 +88,14 @@ EntityIndex collect_entities(const MotorcycleComplex& mc) {
     e.name = "boundary region " + std::to_string(r);
     ix.entities.push_back(std::move(e));
   }
-  // Features that are not already singular or on the boundary are critical too.
+  // Feature curves that are not already singular links are critical links of their own, on the
+  // boundary as well as inside: the integer-grid map keeps every feature curve on a grid line
+  // (paper Sec. 6.1, constraints (13) for features), so two feature curves, or a feature curve
+  // and a singular link or a boundary region it does not lie on, must be separated like singular
+  // arcs are (condition (ii), eq. 11). A feature curve inside a boundary region is contained in
+  // that region, so contacts with the region along it stay legitimate (D1 u D2 of Sec. 5.3.2).
   std::vector<char> feature_arc(mc.n_arcs(), 0);
-  for (int a = 0; a < mc.n_arcs(); ++a)
-    feature_arc[a] = mc.arcs[a].feature && !mc.arcs[a].singular && !mc.arcs[a].boundary;
+  for (int a = 0; a < mc.n_arcs(); ++a) feature_arc[a] = mc.arcs[a].feature && !mc.arcs[a].singular;
   chain_arcs(mc, feature_arc, "feature link", ix.entities);
   {
     std::vector<char> seen(mc.n_patches(), 0);

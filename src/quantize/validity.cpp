@@ -399,6 +399,16 @@ QuantizationCheck check_quantization(const MotorcycleComplex& mc,
     return out;
   }
   bool valid = true;
+  // Every singular or feature arc of the complex belongs to a critical link, read from the arc
+  // flags themselves (not from how the entities were formed): an arc left out would escape
+  // conditions (i) and (ii) in the checker and in the discovery alike.
+  for (int a = 0; a < mc.n_arcs(); ++a) {
+    if ((mc.arcs[a].singular || mc.arcs[a].feature) && ent.arc_link[a] < 0) {
+      valid = false;
+      fail("arc " + std::to_string(a) + (mc.arcs[a].singular ? " (singular)" : " (feature)") +
+           " is on no critical link");
+    }
+  }
   // (i) links must not collapse (10).
   for (const Entity& e : ent.entities) {
     if (e.kind != Entity::Kind::Link) continue;

@@ -12,7 +12,12 @@
 // contacts at s = 0), the optimum of the ablation without lazy constraints (collapsed
 // singularities, Fig. 8 center), and non-negative combinations of the two (consistent, and
 // non-negative blocks (8) stay non-negative).
+// Feature curves on the boundary are critical links like singular arcs (the integer-grid map keeps
+// them on grid lines): shapes with feature lines marked on boundary faces add that family, and a
+// dedicated test builds violating and legitimate feature contacts by hand.
 #include <gtest/gtest.h>
+
+#include <functional>
 
 #include "generate/generate.h"
 #include "mc/mc.h"
@@ -29,7 +34,70 @@ using namespace quantize_detail;
 struct Shape {
   std::string name;
   GenerateOptions options;
+  // Marks feature edges (identity-map polycubes; the boxes actually generated).
+  std::function<void(ParamMesh&, const std::vector<IntBox>&)> features;
 };
+
+// Marks as feature edges the edges of boundary faces with normal +-z that run along `axis` at
+// coordinate `at` of the other in-plane axis (positions are the parameters: identity maps), and
+// closes them as the reader does (a vertex with other than 0 or 2 feature edges is a feature
+// vertex). The lines lie on walls when `at` is a box coordinate.
+void mark_boundary_lines(ParamMesh& pm, int axis, double at) {
+  const TetMesh& m = pm.mesh;
+  const int other = 1 - axis;  // axis is 0 (x) or 1 (y); lines on faces of constant z
+  pm.has_features = true;
+  for (int f = 0; f < m.n_faces(); ++f) {
+    if (!m.is_boundary_face(f)) continue;
+    const auto& v = m.face_vertices(f);
+    const double z = m.position(v[0])[2];
+    if (m.position(v[1])[2] != z || m.position(v[2])[2] != z) continue;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3d& a = m.position(v[k]);
+      const Vec3d& b = m.position(v[(k + 1) % 3]);
+      if (a[other] != at || b[other] != at || a[axis] == b[axis]) continue;
+      pm.feature_edge[m.find_edge(v[k], v[(k + 1) % 3])] = 1;
+    }
+  }
+  std::vector<int> degree(m.n_vertices(), 0);
+  for (int e = 0; e < m.n_edges(); ++e)
+    if (pm.feature_edge[e])
+      for (int u : m.edge_vertices(e)) ++degree[u];
+  for (int u = 0; u < m.n_vertices(); ++u) pm.feature_vertex[u] = degree[u] != 0 && degree[u] != 2;
+}
+
+// 3 x 3 x 1 slab of nine unit boxes (walls at x, y = 1, 2) with feature lines on its top and
+// bottom faces at x = 1 and x = 2 (along y) and at y = 1 (along x): they cross each other and end
+// on the creases.
+GenerateOptions feature_slab() {
+  GenerateOptions o;
+  o.shape = ShapeKind::Polycube;
+  for (int x = 0; x < 3; ++x)
+    for (int y = 0; y < 3; ++y) o.boxes.push_back({{x, y, 0}, {x + 1, y + 1, 1}});
+  return o;
+}
+void feature_slab_lines(ParamMesh& pm, const std::vector<IntBox>&) {
+  mark_boundary_lines(pm, 1, 1);
+  mark_boundary_lines(pm, 1, 2);
+  mark_boundary_lines(pm, 0, 1);
+}
+
+// Feature lines for a generated polycube: along y at the first box coordinate strictly inside
+// the bounding box in x, and along x likewise in y.
+void interior_box_lines(ParamMesh& pm, const std::vector<IntBox>& boxes) {
+  for (int axis = 0; axis < 2; ++axis) {
+    const int other = 1 - axis;
+    int lo = boxes[0].lo[other], hi = boxes[0].hi[other];
+    for (const IntBox& b : boxes) {
+      lo = std::min(lo, b.lo[other]);
+      hi = std::max(hi, b.hi[other]);
+    }
+    int at = lo;
+    for (const IntBox& b : boxes)
+      for (int c : {b.lo[other], b.hi[other]})
+        if (at == lo && c > lo && c < hi) at = c;
+    if (at != lo) mark_boundary_lines(pm, axis, at);
+  }
+}
 
 std::vector<Shape> shapes() {
   std::vector<Shape> out;
@@ -37,25 +105,36 @@ std::vector<Shape> shapes() {
     GenerateOptions o;
     o.shape = ShapeKind::Prism;
     o.prism_valence = k;
-    out.push_back({"prism-" + std::to_string(k), o});
+    out.push_back({"prism-" + std::to_string(k), o, {}});
   }
   GenerateOptions fig6;  // paper Fig. 6: two offset concave edges that Z>=0 can align
   fig6.shape = ShapeKind::Polycube;
   fig6.boxes = {{{10, 0, 0}, {20, 30, 10}}, {{0, 0, 0}, {10, 10, 10}}, {{20, 0, 0}, {30, 11, 10}}};
-  out.push_back({"fig6 bar", fig6});
+  out.push_back({"fig6 bar", fig6, {}});
   GenerateOptions tunnel;  // genus 1: a frame around a hole (type iv cycles)
   tunnel.shape = ShapeKind::Polycube;
   tunnel.boxes = {{{0, 0, 0}, {3, 1, 1}},
                   {{0, 2, 0}, {3, 3, 1}},
                   {{0, 1, 0}, {1, 2, 1}},
                   {{2, 1, 0}, {3, 2, 1}}};
-  out.push_back({"tunnel", tunnel});
+  out.push_back({"tunnel", tunnel, {}});
   for (std::uint64_t seed : {3u, 11u, 29u}) {  // random polycubes (the stress corpus' kind)
     GenerateOptions o;
     o.shape = ShapeKind::Polycube;
     o.random_boxes = 5;
     o.seed = seed;
-    out.push_back({"polycube seed " + std::to_string(seed), o});
+    out.push_back({"polycube seed " + std::to_string(seed), o, {}});
+  }
+  // Boundary feature curves (critical links that are not singular).
+  out.push_back({"feature slab", feature_slab(), feature_slab_lines});
+  for (std::uint64_t seed : {3u, 11u}) {
+    GenerateOptions o;
+    o.shape = ShapeKind::Polycube;
+    o.random_boxes = 5;
+    o.seed = seed;
+    // Lines at a box coordinate strictly inside the bounding box, so they lie on walls.
+    out.push_back(
+        {"polycube seed " + std::to_string(seed) + " with feature lines", o, interior_box_lines});
   }
   return out;
 }
@@ -111,9 +190,15 @@ TEST(QuantizePrecision, DiscoveryAndCheckerAgreePerFamily) {
     o.walls = true;
     auto g = generate(o);
     ASSERT_TRUE(g.ok()) << s.name << ": " << g.error().message;
+    if (s.features) s.features(g->mesh, g->boxes);
     const ParamAnalysis pa = analyze(g->mesh);
     auto mc = build_motorcycle_complex(g->mesh, pa);
     ASSERT_TRUE(mc.ok()) << s.name;
+    if (s.features) {  // the feature family is really there: curves that are not singular
+      int feature_arcs = 0;
+      for (const Arc& a : mc->arcs) feature_arcs += a.feature && !a.singular;
+      EXPECT_GT(feature_arcs, 0) << s.name;
+    }
     for (ArcRange r : {ArcRange::NonNegative, ArcRange::Integer}) {
       QuantizeOptions qo;
       qo.scale = 0;
@@ -161,6 +246,115 @@ TEST(QuantizePrecision, DiscoveryAndCheckerAgreePerFamily) {
   // Both kinds occur (the corpus is not trivially one-sided).
   EXPECT_GT(legit, 10);
   EXPECT_GT(violating, 5);
+}
+
+// Hand-built quantizations of the feature slab (identity map, so an arc's parameter interval is
+// read off its end nodes' positions). Lengths: per axis, one value per unit interval [i, i + 1].
+std::vector<std::int64_t> slab_lengths(const MotorcycleComplex& mc, const ParamMesh& pm,
+                                       const std::array<std::array<int, 3>, 3>& unit) {
+  std::vector<std::int64_t> x(mc.n_arcs(), 0);
+  for (int a = 0; a < mc.n_arcs(); ++a) {
+    const Vec3d& p = pm.mesh.position(mc.nodes[mc.arcs[a].from.idx].vertex);
+    const Vec3d& q = pm.mesh.position(mc.nodes[mc.arcs[a].to.idx].vertex);
+    for (int k = 0; k < 3; ++k) {
+      if (p[k] == q[k]) continue;
+      const int lo = static_cast<int>(std::min(p[k], q[k])),
+                hi = static_cast<int>(std::max(p[k], q[k]));
+      for (int i = lo; i < hi; ++i) x[a] += unit[k][i];
+    }
+  }
+  return x;
+}
+
+bool names_pair(const QuantizationCheck& c, const std::string& a, const std::string& b) {
+  for (const std::string& v : c.violations) {
+    const auto i = v.find(a);
+    if (i == std::string::npos) continue;
+    if (v.find(b, a == b ? i + a.size() : 0) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(QuantizePrecision, BoundaryFeatureCurvesAreSeparated) {
+  GenerateOptions o = feature_slab();
+  o.walls = true;
+  auto g = generate(o);
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  feature_slab_lines(g->mesh, g->boxes);
+  const ParamAnalysis pa = analyze(g->mesh);
+  auto mc = build_motorcycle_complex(g->mesh, pa);
+  ASSERT_TRUE(mc.ok()) << mc.error().message;
+  int feature_arcs = 0;
+  for (const Arc& a : mc->arcs) feature_arcs += a.feature && !a.singular;
+  ASSERT_EQ(feature_arcs, 2 * 3 * 3);  // three lines of three unit arcs on top and bottom
+
+  struct Case {
+    std::string what;
+    std::array<std::array<int, 3>, 3> unit;
+    bool valid;
+    std::vector<std::pair<std::string, std::string>> pairs;  // entity kinds the checker names
+  };
+  const std::vector<Case> cases{
+      // Legitimate: the lines cross at shared nodes and end on the creases; the unit [2, 3] in
+      // y is zero, so the lines along y reach the crease y = 3 at their own end nodes (in D1 u D2).
+      {"crossing lines, y in [2, 3] collapsed", {{{1, 1, 1}, {1, 1, 0}, {1, 0, 0}}}, true, {}},
+      // The lines x = 1 and x = 2 coincide: two feature curves (condition ii).
+      {"x in [1, 2] collapsed",
+       {{{1, 0, 1}, {1, 1, 1}, {1, 0, 0}}},
+       false,
+       {{"feature link", "feature link"}}},
+      // The line x = 1 lies on the crease x = 0 and on the side face x = 0.
+      {"x in [0, 1] collapsed",
+       {{{0, 1, 1}, {1, 1, 1}, {1, 0, 0}}},
+       false,
+       {{"feature link", "singular link"}, {"feature link", "boundary region"}}},
+      // Everything but one unit per axis collapsed (the optimum when features are ignored).
+      {"one unit per axis",
+       {{{1, 0, 0}, {1, 0, 0}, {1, 0, 0}}},
+       false,
+       {{"feature link", "feature link"}, {"feature link", "singular link"}}},
+  };
+  for (const Case& c : cases) {
+    const std::vector<std::int64_t> x = slab_lengths(*mc, g->mesh, c.unit);
+    const QuantizationCheck chk = check_quantization(*mc, x);
+    ASSERT_TRUE(chk.consistent) << c.what;
+    EXPECT_EQ(chk.valid, c.valid) << c.what << ": "
+                                  << (chk.violations.empty() ? "" : chk.violations[0]);
+    for (const auto& [a, b] : c.pairs)
+      EXPECT_TRUE(names_pair(chk, a, b) || names_pair(chk, b, a))
+          << c.what << ": " << a << " / " << b;
+    const Verdicts v = verdicts(*mc, x);
+    EXPECT_EQ(v.discovery.empty(), c.valid) << c.what;
+    EXPECT_EQ(v.checker.empty(), c.valid) << c.what;
+    expect_cuts(v.discovery, x, c.what);
+    expect_cuts(v.checker, x, c.what);
+  }
+
+  // The solver: every range gives the 3 x 2 x 1 grid the separated lines need (x: crease, two
+  // lines, crease; y: crease, one line, crease), certified; without the feature marks the slab
+  // needs fewer.
+  for (ArcRange r : {ArcRange::Positive, ArcRange::NonNegative, ArcRange::Integer}) {
+    QuantizeOptions qo;
+    qo.scale = 0;
+    qo.range = r;
+    const auto q = quantize(*mc, qo);
+    ASSERT_TRUE(q.ok()) << to_string(r) << ": " << q.error().message;
+    EXPECT_TRUE(check_quantization(*mc, q->length).valid) << to_string(r);
+    EXPECT_EQ(q->hexes, r == ArcRange::Positive ? 9 : 6) << to_string(r);
+  }
+  ParamMesh plain = g->mesh;
+  plain.has_features = false;
+  auto mc_plain = build_motorcycle_complex(plain, analyze(plain));
+  ASSERT_TRUE(mc_plain.ok());
+  QuantizeOptions qo;
+  qo.scale = 0;
+  qo.range = ArcRange::NonNegative;
+  const auto q = quantize(*mc_plain, qo);
+  ASSERT_TRUE(q.ok());
+  // Fewer hexes than 6: the separated feature curves are what needs the 3 x 2 x 1 grid. (One hex,
+  // the box, would be valid; the checker still rejects it: patches of two side faces that meet
+  // only along their common crease through zero-length patches count as a contact today.)
+  EXPECT_LT(q->hexes, 6);
 }
 
 }  // namespace
