@@ -11,7 +11,8 @@
 //     Every file x 3 ranges x {stored walls, traced} x {s = 0, N = 1000}: certified count,
 //     checker rounds, failures named.
 //   bench_quantize --stress [--count K] [--seed S] [--n1000] [--no-dev]
-//     The stress corpus (random polycubes with many boxes, thin slabs, notches, tunnels; refined
+//     The stress corpus (random polycubes with many boxes, thin slabs, notches, tunnels, every
+//     other one also with straight feature curves on its boundary; refined
 //     and scrambled variants; stored and traced walls; every dev file traced with --no-reduce and
 //     with the full reduction), all at s = 0 in the three ranges (--n1000: also at N = 1000;
 //     --no-dev: generated shapes only): certified rate, checker rounds.
@@ -361,6 +362,49 @@ std::vector<IntBox> slab_notch_boxes(Rng& rng) {
   return b;
 }
 
+// Feature curves on the boundary (critical links that are not singular): up to two straight lines
+// on boundary faces of a polycube (identity map), each along a random axis at a box coordinate
+// strictly inside the bounding box, so that it lies on the walls of the grid. Closed as the
+// reader does (a vertex with other than 0 or 2 feature edges is a feature vertex). Returns the
+// number of feature edges marked.
+int mark_feature_lines(ParamMesh& pm, const std::vector<IntBox>& boxes, Rng& rng) {
+  const TetMesh& m = pm.mesh;
+  int marked = 0;
+  for (int line = 0; line < 2; ++line) {
+    const int axis = rng.uniform(0, 2), normal = (axis + rng.uniform(1, 2)) % 3;
+    const int other = 3 - axis - normal;
+    std::vector<int> inner;
+    int lo = boxes[0].lo[other], hi = boxes[0].hi[other];
+    for (const IntBox& b : boxes) lo = std::min(lo, b.lo[other]), hi = std::max(hi, b.hi[other]);
+    for (const IntBox& b : boxes)
+      for (int c : {b.lo[other], b.hi[other]})
+        if (c > lo && c < hi) inner.push_back(c);
+    if (inner.empty()) continue;
+    const double at = inner[rng.uniform(0, static_cast<int>(inner.size()) - 1)];
+    for (int f = 0; f < m.n_faces(); ++f) {
+      if (!m.is_boundary_face(f)) continue;
+      const auto& v = m.face_vertices(f);
+      const double n = m.position(v[0])[normal];
+      if (m.position(v[1])[normal] != n || m.position(v[2])[normal] != n) continue;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3d& a = m.position(v[k]);
+        const Vec3d& b = m.position(v[(k + 1) % 3]);
+        if (a[other] != at || b[other] != at || a[axis] == b[axis]) continue;
+        const int e = m.find_edge(v[k], v[(k + 1) % 3]);
+        marked += !pm.feature_edge[e];
+        pm.feature_edge[e] = 1;
+      }
+    }
+  }
+  pm.has_features = marked > 0;
+  std::vector<int> degree(m.n_vertices(), 0);
+  for (int e = 0; e < m.n_edges(); ++e)
+    if (pm.feature_edge[e])
+      for (int u : m.edge_vertices(e)) ++degree[u];
+  for (int u = 0; u < m.n_vertices(); ++u) pm.feature_vertex[u] = degree[u] != 0 && degree[u] != 2;
+  return marked;
+}
+
 void stress_case(const std::string& what, const ParamMesh& pm, bool n1000, Tally& t) {
   for (int traced = 0; traced < 2; ++traced) {
     const Complex cx = complex_of(pm, traced ? ComplexSource{} : stored());
@@ -375,7 +419,7 @@ void stress_case(const std::string& what, const ParamMesh& pm, bool n1000, Tally
 
 int run_stress(const Config& c) {
   Rng rng{c.seed * 0x9e3779b97f4a7c15ULL + 1};
-  Tally shapes, variants, dev;
+  Tally shapes, variants, featured, dev;
   Stopwatch sw;
   auto generated = [&](GenerateOptions o, const std::string& what, Tally& t) {
     o.walls = true;
@@ -405,6 +449,14 @@ int run_stress(const Config& c) {
       what = "polycube slab " + format_boxes(o.boxes);
     }
     generated(o, what, shapes);
+    // Every other shape also with feature curves on its boundary.
+    if (i % 2 == 1) {
+      GenerateOptions f = o;
+      f.walls = true;
+      auto g = generate(f);
+      if (g && mark_feature_lines(g->mesh, g->boxes, rng) > 0)
+        stress_case(what + " with feature lines", g->mesh, c.n1000, featured);
+    }
     // Every fourth shape also scrambled and refined.
     if (i % 4 == 0) {
       GenerateOptions s = o;
@@ -452,9 +504,10 @@ int run_stress(const Config& c) {
               c.n1000 ? " and N = 1000" : "", static_cast<unsigned long long>(c.seed), c.count);
   shapes.print("random polycubes / tunnels / slabs (stored and traced walls)");
   variants.print("scrambled / refined variants and prisms");
+  featured.print("polycubes with feature lines on the boundary (stored and traced walls)");
   dev.print("dev files, traced --no-reduce and full reduction");
-  const int cases = shapes.cases + variants.cases + dev.cases;
-  const int ok = shapes.certified + variants.certified + dev.certified;
+  const int cases = shapes.cases + variants.cases + featured.cases + dev.cases;
+  const int ok = shapes.certified + variants.certified + featured.certified + dev.certified;
   std::printf("total: %d / %d certified (%.2f %%), %.0f s\n", ok, cases,
               cases ? 100.0 * ok / cases : 0.0, sw.seconds());
   return ok == cases ? 0 : 1;
