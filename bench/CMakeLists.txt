@@ -33,7 +33,7 @@ target_link_libraries(bench_quantize PRIVATE hexquant::quantize hexquant::trace 
 target_compile_definitions(bench_quantize PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # igm stage: the stress corpus, the rounding baseline over the dataset, scaling (bench_igm.cpp).
 add_executable(bench_igm bench_igm.cpp igm_corpus.cpp)
-target_link_libraries(bench_igm PRIVATE hexquant::igm hexquant::quantize hexquant::seamless
+target_link_libraries(bench_igm PRIVATE hexquant::igm hexquant::blockwise hexquant::quantize hexquant::seamless
   hexquant::trace hexquant::generate hexquant_flags)
 target_compile_definitions(bench_igm PRIVATE HEXQUANT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 # bench_pipeline: the whole method, qgp vs rounding per file at one N, and --coarsest (Table 2).

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "blockwise/blockwise.h"
 #include "generate/generate.h"
 #include "igm/igm.h"
 #include "mc/mc.h"
@@ -44,6 +45,7 @@ struct Outcome {
   int tets = 0, tets_added = 0, inverted_before = 0, rounds = 0;
   std::int64_t hexes = 0;
   std::string method, untangle, stop;
+  std::string requantized = "-";  // auto: the range the blockwise fallback re-quantized with
   int wound = 0;
   double igm_cpu = -1, igm_wall = -1;  // -1: the map was not reached
 };
@@ -55,7 +57,57 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-Outcome run_case(const Case& c, const IgmOptions& igm_options) {
+/// The fallback of `--method auto`, as src/pipeline does it (blockwise_map): the blockwise map of
+/// the same quantization; lengths >= 0 are needed (negative arcs: re-quantize with Z>=0), and zero
+/// arcs the collapse plan refuses need Z>0. Valid iff the exact Def. 3 verdict holds and the
+/// map's volume is the hex count of the quantization it was built for.
+void blockwise_fallback(const TracedComplex& cx, Quantization q, double scale, Outcome& o) {
+  auto requantize = [&](ArcRange range, const char* name) -> bool {
+    QuantizeOptions qo;
+    qo.scale = scale;
+    qo.range = range;
+    qo.time_limit = 120;
+    auto r = quantize(cx.mc, qo);
+    if (!r || !check_quantization(cx.mc, r->length).valid) {
+      o.failed += "; blockwise: re-quantization with " + std::string(name) + " failed";
+      return false;
+    }
+    q = std::move(r).value();
+    o.requantized = name;
+    return true;
+  };
+  if (q.negative_arcs > 0 && !requantize(ArcRange::NonNegative, "Z>=0")) return;
+  const std::clock_t c0 = std::clock();
+  auto b = compute_blockwise_igm(cx.mesh, cx.analysis, cx.mc, q.length);
+  if (!b && b.error().code == ErrorCode::StageFailed && q.zero_arcs > 0) {
+    o.failed += "; blockwise refused: " + b.error().message.substr(0, 160);
+    if (!requantize(ArcRange::Positive, "Z>0")) return;
+    b = compute_blockwise_igm(cx.mesh, cx.analysis, cx.mc, q.length);
+  }
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  o.igm_cpu = std::max(0.0, o.igm_cpu) + cpu;
+  if (!b) {
+    o.failed += "; blockwise: " + b.error().message;
+    return;
+  }
+  const IgmReport& br = b->igm.report;
+  o.igm_wall = std::max(0.0, o.igm_wall) + br.seconds;
+  o.method = "blockw";
+  o.tets_added = br.tets_added;
+  if (!br.valid_igm) {
+    o.failed += "; blockwise: " + br.check.reason;
+    return;
+  }
+  if (br.hexes != q.hexes) {
+    o.failed += "; blockwise: volume differs from its quantization";
+    return;
+  }
+  o.hexes = q.hexes;
+  o.valid = true;
+  o.failed.clear();
+}
+
+Outcome run_case(const Case& c, const IgmOptions& igm_options, bool fallback) {
   Outcome o;
   auto fail = [&](const std::string& stage, const std::string& why) {
     o.failed = stage + ": " + why;
@@ -89,7 +141,11 @@ Outcome run_case(const Case& c, const IgmOptions& igm_options) {
   IgmOptions io = igm_options;
   io.scale = scale_for_hex_count(static_cast<double>(q->hexes), volume);
   auto r = compute_integer_grid_map(cx->mesh, cx->analysis, *pcs, io);
-  if (!r) return fail("igm", r.error().message);
+  if (!r) {
+    fail("igm", r.error().message);
+    if (fallback) blockwise_fallback(*cx, *q, qo.scale, o);
+    return o;
+  }
   const IgmReport& ir = r->report;
   o.igm_cpu = ir.cpu_seconds;
   o.igm_wall = ir.seconds;
@@ -100,8 +156,11 @@ Outcome run_case(const Case& c, const IgmOptions& igm_options) {
   o.untangle = ir.untangle_ran ? ir.untangle.stop_reason : "-";
   o.stop = ir.global_stop.empty() ? "-" : ir.global_stop;
   o.wound = ir.wound_edges;
-  if (!ir.valid_igm) return fail("igm", ir.check.reason);
-  if (ir.hexes != q->hexes) return fail("igm", "volume differs from the quantization");
+  if (!ir.valid_igm || ir.hexes != q->hexes) {
+    fail("igm", !ir.valid_igm ? ir.check.reason : "volume differs from the quantization");
+    if (fallback) blockwise_fallback(*cx, *q, qo.scale, o);
+    return o;
+  }
   o.valid = true;
   return o;
 }
@@ -131,6 +190,7 @@ struct Config {
   std::string families, files;
   bool stored = true, traced = true;
   int polycubes = 12;
+  bool fallback = false;  // --method auto: the blockwise map where the global one fails
   IgmOptions igm;
 };
 
@@ -293,6 +353,13 @@ int run_corpus(int argc, char** argv) {
       cfg.igm.refinement_rounds = std::atoi(next().c_str());
     } else if (a == "--cpu-budget") {
       cfg.igm.cpu_budget_seconds = std::atof(next().c_str());
+    } else if (a == "--method") {
+      const std::string m = next();
+      if (m != "auto" && m != "global") {
+        std::fprintf(stderr, "bench_igm: --method auto|global\n");
+        return 64;
+      }
+      cfg.fallback = m == "auto";
     } else if (a == "--verbose") {
       cfg.igm.logger = Logger::stderr_logger(LogLevel::Verbose);
     } else if (a == "--untangle-time-limit") {
@@ -300,21 +367,22 @@ int run_corpus(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_igm [--corpus] [--families SUBSTRING] [--files SUBSTRING] "
-                   "[--walls stored|traced|both] [--polycubes K] [--refinement-rounds R] "
+                   "[--walls stored|traced|both] [--polycubes K] [--method auto|global] "
+                   "[--refinement-rounds R] "
                    "[--untangle-time-limit S] [--cpu-budget S] [--verbose]\n");
       return 64;
     }
   }
   const std::vector<Case> cases = build_corpus(cfg);
   std::printf(
-      "integer-grid map stress corpus: %zu cases (igm cpu = process CPU seconds of the "
-      "map stage, all threads; wall on a shared machine)\n",
-      cases.size());
-  std::printf("%-36s %-32s %7s %7s %5s %-7s %5s %4s %-20s %5s %-18s %7s %7s  %s\n", "family",
+      "integer-grid map stress corpus: %zu cases, method %s (igm cpu = process CPU seconds of "
+      "the map stage, all threads, global + blockwise fallback; wall on a shared machine)\n",
+      cases.size(), cfg.fallback ? "auto (global, else blockwise)" : "global");
+  std::printf("%-36s %-32s %7s %7s %5s %-7s %5s %4s %-20s %5s %-18s %-5s %7s %7s  %s\n", "family",
               "case", "tets", "hexes", "inv0", "method", "added", "rnds", "untangle", "wound",
-              "global stop", "igm cpu", "wall", "result");
+              "global stop", "requ", "igm cpu", "wall", "result");
   struct Family {
-    int n = 0, valid = 0;
+    int n = 0, valid = 0, via_blockwise = 0;
     std::vector<double> cpu, wall;
     std::vector<std::string> failures;
   };
@@ -322,11 +390,12 @@ int run_corpus(int argc, char** argv) {
   std::vector<std::string> order;
   std::vector<double> cpu_valid, cpu_failed, wall_valid, wall_failed;
   for (const Case& c : cases) {
-    const Outcome o = run_case(c, cfg.igm);
+    const Outcome o = run_case(c, cfg.igm, cfg.fallback);
     if (!fam.count(c.family)) order.push_back(c.family);
     Family& f = fam[c.family];
     ++f.n;
     f.valid += o.valid;
+    f.via_blockwise += o.valid && o.method == "blockw";
     if (o.igm_cpu >= 0) {
       f.cpu.push_back(o.igm_cpu);
       f.wall.push_back(o.igm_wall);
@@ -336,22 +405,23 @@ int run_corpus(int argc, char** argv) {
       (o.valid ? cpu_valid : cpu_failed).push_back(o.igm_cpu);
       (o.valid ? wall_valid : wall_failed).push_back(o.igm_wall);
     }
-    std::printf("%-36s %-32s %7d %7lld %5d %-7s %5d %4d %-20s %5d %-18s %7.2f %7.2f  %s\n",
+    std::printf("%-36s %-32s %7d %7lld %5d %-7s %5d %4d %-20s %5d %-18s %-5s %7.2f %7.2f  %s\n",
                 c.family.c_str(), short_name(c.name).c_str(), o.tets,
                 static_cast<long long>(o.hexes), o.inverted_before, o.method.c_str(), o.tets_added,
-                o.rounds, o.untangle.c_str(), o.wound, o.stop.c_str(), o.igm_cpu, o.igm_wall,
-                o.valid ? "valid" : o.failed.c_str());
+                o.rounds, o.untangle.c_str(), o.wound, o.stop.c_str(), o.requantized.c_str(),
+                o.igm_cpu, o.igm_wall, o.valid ? "valid" : o.failed.c_str());
     std::fflush(stdout);
   }
-  std::printf("\n%-36s %6s %6s %7s %9s %9s %9s %9s\n", "family", "cases", "valid", "rate",
-              "cpu med", "cpu max", "wall med", "wall max");
+  std::printf("\n%-36s %6s %6s %7s %9s %9s %9s %9s %9s\n", "family", "cases", "valid", "rate",
+              "cpu med", "cpu max", "wall med", "wall max", "via blockw");
   int n100 = 0, v100 = 0;
   for (const std::string& name : order) {
     const Family& f = fam[name];
     const double mx_c = f.cpu.empty() ? 0 : *std::max_element(f.cpu.begin(), f.cpu.end());
     const double mx_w = f.wall.empty() ? 0 : *std::max_element(f.wall.begin(), f.wall.end());
-    std::printf("%-36s %6d %6d %6.1f%% %9.2f %9.2f %9.2f %9.2f\n", name.c_str(), f.n, f.valid,
-                100.0 * f.valid / std::max(1, f.n), median(f.cpu), mx_c, median(f.wall), mx_w);
+    std::printf("%-36s %6d %6d %6.1f%% %9.2f %9.2f %9.2f %9.2f %9d\n", name.c_str(), f.n, f.valid,
+                100.0 * f.valid / std::max(1, f.n), median(f.cpu), mx_c, median(f.wall), mx_w,
+                f.via_blockwise);
     const bool coarse = name.find("N=1 ") != std::string::npos ||
                         name.find("s=0") != std::string::npos ||
                         name.find("prism coarse") != std::string::npos;
@@ -360,8 +430,13 @@ int run_corpus(int argc, char** argv) {
       v100 += f.valid;
     }
   }
-  std::printf("\nat N >= 100: %d / %d valid (%.1f%%)\n", v100, n100,
-              100.0 * v100 / std::max(1, n100));
+  int n_all = 0, v_all = 0;
+  for (const std::string& name : order) {
+    n_all += fam[name].n;
+    v_all += fam[name].valid;
+  }
+  std::printf("\nat N >= 100: %d / %d valid (%.1f%%); all cases: %d / %d (%.1f%%)\n", v100, n100,
+              100.0 * v100 / std::max(1, n100), v_all, n_all, 100.0 * v_all / std::max(1, n_all));
   auto max_of = [](const std::vector<double>& v) {
     return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
   };

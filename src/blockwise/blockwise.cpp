@@ -3,6 +3,7 @@
 #include "blockwise/blockwise.h"
 
 #include <cmath>
+#include <ctime>
 #include <string>
 
 #include "blockwise/cone.h"
@@ -94,6 +95,7 @@ Result<BlockwiseResult> compute_blockwise_igm(const ParamMesh& pm, const ParamAn
                                               const BlockwiseOptions& options) {
   (void)pa;
   Stopwatch total;
+  const std::clock_t cpu0 = std::clock();
   auto ok = check_lengths(mc, length);
   if (!ok) return ok.error();
   BlockwiseResult out;
@@ -151,6 +153,11 @@ Result<BlockwiseResult> compute_blockwise_igm(const ParamMesh& pm, const ParamAn
   rep.seconds = total.seconds();
   for (const StageTime& s : rep.stages) ir.stages.push_back(s);
   ir.seconds = rep.seconds;
+  // The IgmReport fields every caller reads (igm/igm.h): which method made the map, the tets the
+  // exact overlay added, and the process CPU seconds of the call.
+  ir.method = "blockwise";
+  ir.tets_added = rep.tets - rep.tets_in;
+  ir.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   options.logger.info("blockwise: " + std::string(ir.valid_igm ? "valid" : "INVALID") +
                       " integer-grid map on " + std::to_string(rep.tets) + " tets (" +
                       std::to_string(rep.tets_in) + " in), " + std::to_string(ir.hexes) + " hexes");
