@@ -462,8 +462,11 @@ Result<Layout> plan_layout(const MotorcycleComplex& mc, const std::vector<std::i
   if (!d) {
     auto affine = detail::affine_displacements(mc, length, *ends, *groups, uf, n_el);
     if (!affine) {
+      // The affine plan is the weaker one: its conflict (when it names one) is what a
+      // re-quantization has to resolve.
       Error e = d.error();
       e.message += " (" + affine.error().message + ")";
+      if (!affine.error().offending.empty()) e.offending = affine.error().offending;
       return e;
     }
     lay.plan.affine = true;

@@ -8,6 +8,7 @@
 #include <ClpSimplex.hpp>
 #include <CoinPackedMatrix.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -108,6 +109,30 @@ double max_margin(const std::vector<Lin>& rows, std::map<int, int>& column,
   return sol[t];
 }
 
+/// A minimal set of zero-arc rows without a common solution (deletion filter: drop a row, keep it
+/// dropped if the rest is still infeasible), as the arcs of those rows. A diagnostic only: it
+/// names the arcs whose lower bound a re-quantization would have to raise; the refusal itself
+/// was decided by the full LP.
+std::vector<int> conflicting_arcs(const std::vector<Lin>& rows, const std::vector<int>& row_arc) {
+  std::vector<int> arcs;
+  if (rows.size() > 4000) return arcs;  // the filter solves one LP per row
+  std::vector<char> keep(rows.size(), 1);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    keep[r] = 0;
+    std::vector<Lin> rest;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (keep[i]) rest.push_back(rows[i]);
+    std::map<int, int> column;
+    std::vector<double> y;
+    if (max_margin(rest, column, y) > 1e-9) keep[r] = 1;  // needed for the conflict
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (keep[r]) arcs.push_back(row_arc[r]);
+  std::sort(arcs.begin(), arcs.end());
+  arcs.erase(std::unique(arcs.begin(), arcs.end()), arcs.end());
+  return arcs;
+}
+
 }  // namespace
 
 Result<std::vector<Rational>> affine_displacements(const MotorcycleComplex& mc,
@@ -170,7 +195,18 @@ Result<std::vector<Rational>> affine_displacements(const MotorcycleComplex& mc,
   std::map<int, int> column;
   std::vector<double> y;
   const double margin = max_margin(rows, column, y);
-  if (!(margin > 1e-9)) return make_error(ErrorCode::StageFailed, "no affine plan either");
+  if (!(margin > 1e-9)) {
+    const std::vector<int> conflict = conflicting_arcs(rows, row_arc);
+    std::string names;
+    for (std::size_t i = 0; i < conflict.size() && i < 12; ++i)
+      names += (i ? ", " : "") + std::to_string(conflict[i]);
+    if (conflict.size() > 12) names += ", ...";
+    return make_error(ErrorCode::StageFailed,
+                      "no affine plan either: the strict inequalities of zero arcs " + names +
+                          " have no common solution (a minimal conflicting set; at least one of "
+                          "them needs length >= 1)",
+                      conflict);
+  }
   // Exact: the free unknowns are the LP's doubles; check every row exactly.
   std::map<int, Rational> free_value;
   for (const auto& [v, col] : column) free_value[v] = Rational(y[col]);
