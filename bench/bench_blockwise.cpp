@@ -3,7 +3,8 @@
 // input (dataset files with stored and traced walls, and a generated stress corpus) the rate of
 // valid maps (exact Def. 3 checker) per method, the reason of every failure, stage times (CPU
 // seconds of this process; the machine is shared) and the output sizes.
-//   bench_blockwise [--dataset] [--corpus] [--walls stored|traced|both] [--only REGEX]
+//   bench_blockwise [--dataset] [--corpus] [--zero-polycubes] [--walls stored|traced|both] [--only
+//   REGEX]
 //                   [--methods global,blockwise] [--scale S] [--range pos|nonneg]
 //                   [--barrier-iterations K] [--json FILE] [DATA_DIR]
 //   bench_blockwise --pipeline [--hexes N] [--dataset] [--corpus] [--walls stored|traced]
@@ -52,6 +53,7 @@ double median(std::vector<double> v) {
 
 struct Options {
   bool dataset = false, corpus = false;
+  bool zero_polycubes = false;  // --zero-polycubes: the random polycubes that have zero arcs
   bool stored = true, traced = true;
   bool global = true, blockwise = true;
   std::string only;
@@ -141,7 +143,9 @@ MethodRun run_blockwise(const TracedComplex& c, const Quantization& q) {
              {"cone_cells", r.cone_cells},
              {"kernel_centres", r.kernel_centres},
              {"kernel_apexes", r.kernel_apexes},
-             {"clipped_tets", r.clipped_tets}};
+             {"clipped_tets", r.clipped_tets},
+             {"affine", r.plan.affine},
+             {"folded", r.plan.folded}};
   for (const StageTime& s : r.stages) m.extra["seconds_" + s.name] = s.seconds;
   return m;
 }
@@ -298,6 +302,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.dataset = true;
     } else if (a == "--corpus") {
       o.corpus = true;
+    } else if (a == "--zero-polycubes") {
+      o.zero_polycubes = true;
     } else if (a == "--walls") {
       const std::string w = next();
       o.stored = w != "traced";
@@ -328,7 +334,7 @@ bool parse(int argc, char** argv, Options& o) {
       return false;
     }
   }
-  if (!o.dataset && !o.corpus) o.dataset = o.corpus = true;
+  if (!o.dataset && !o.corpus && !o.zero_polycubes) o.dataset = o.corpus = true;
   return true;
 }
 
@@ -566,6 +572,28 @@ int main(int argc, char** argv) {
                                  (name.find("jitter") != std::string::npos ? "-jitter" : "");
       rows.push_back(run_input(shape->mesh, family, name, false, o));
       print_row(rows.back());
+    }
+  }
+  if (o.zero_polycubes) {
+    // Collapse at maximal coarseness on generated shapes: `generate polycube --random B --seed S`
+    // for B = 3..7, S = 1..71, traced walls, at the bench's scale and range (s = 0, Z>=0 by
+    // default); only the inputs whose quantization has zero arcs are kept (the others say nothing
+    // about collapse).
+    for (int boxes = 3; boxes <= 7; ++boxes) {
+      for (int seed = 1; seed <= 71; ++seed) {
+        GenerateOptions g;
+        g.shape = ShapeKind::Polycube;
+        g.random_boxes = boxes;
+        g.seed = static_cast<std::uint64_t>(seed);
+        const std::string name = "polycube-b" + std::to_string(boxes) + "-s" + std::to_string(seed);
+        if (!std::regex_search(name, only)) continue;
+        auto shape = generate(g);
+        if (!shape) continue;
+        Row r = run_input(shape->mesh, "zero-polycube", name, false, o);
+        if (!r.skipped.empty() || r.zero_arcs == 0) continue;
+        rows.push_back(std::move(r));
+        print_row(rows.back());
+      }
     }
   }
   summarize(rows);

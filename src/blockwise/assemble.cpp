@@ -53,7 +53,8 @@ Result<ParamMesh> assemble_map(const ParamMesh& pm, const MotorcycleComplex& mc,
       std::vector<int> common = patches_of(fv[0]);
       for (int k = 1; k < 3 && !common.empty(); ++k) {
         const std::vector<int> pk = patches_of(fv[k]);
-        std::erase_if(common, [&](int p) { return std::find(pk.begin(), pk.end(), p) == pk.end(); });
+        std::erase_if(common,
+                      [&](int p) { return std::find(pk.begin(), pk.end(), p) == pk.end(); });
       }
       if (common.empty()) continue;
       // The input face of the origin tet on that patch decides the feature mark.

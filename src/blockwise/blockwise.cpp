@@ -103,7 +103,7 @@ Result<BlockwiseResult> compute_blockwise_igm(const ParamMesh& pm, const ParamAn
   rep.tets_in = pm.mesh.n_tets();
   rep.vertices_in = pm.mesh.n_vertices();
   Stopwatch sw;
-  auto lay = blockwise::plan_layout(mc, length);
+  auto lay = blockwise::plan_layout(mc, length, options.folded_plan);
   if (!lay) return lay.error();
   rep.plan = lay->plan;
   rep.stages.push_back({"plan", sw.seconds()});

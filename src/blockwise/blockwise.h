@@ -61,6 +61,10 @@ struct BlockwiseOptions {
   /// Patch centres and block apexes may leave the corner average for a point of the kernel of
   /// their layout image (off: the corner average only, as before; for tests).
   bool kernel_centres = true;
+  /// If neither the tied nor the per-face affine collapse plan exists, try the per-patch plan
+  /// (zero slabs may fold along the arcs between their patches; CollapsePlan::folded). Off: as
+  /// before, for tests.
+  bool folded_plan = true;
   Logger logger;
 };
 
@@ -75,6 +79,8 @@ struct CollapsePlan {
   int moved_elements = 0;  // node coordinates with D != 0
   /// The zero elements needed the affine plan (tilted strips and slabs), not only moved planes.
   bool affine = false;
+  /// ... and only the per-patch variant of it had a solution (zero slabs fold along arcs).
+  bool folded = false;
   /// epsilon = 1 / denominator before any shrinking (|D| < 1/2).
   std::int64_t denominator = 1;
 };

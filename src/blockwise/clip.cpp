@@ -116,7 +116,8 @@ Rational volume6(const Polytope& p) {
   Rational vol(0);
   const Vec3Q& o = p.v[0];
   for (const auto& f : p.faces)
-    for (std::size_t i = 1; i + 1 < f.size(); ++i) vol += det3(o, p.v[f[0]], p.v[f[i]], p.v[f[i + 1]]);
+    for (std::size_t i = 1; i + 1 < f.size(); ++i)
+      vol += det3(o, p.v[f[0]], p.v[f[i]], p.v[f[i + 1]]);
   return vol;  // faces are counter-clockwise seen from outside: every term is >= 0
 }
 

@@ -192,6 +192,45 @@ Result<std::vector<AffineGroup>> zero_elements(const MotorcycleComplex& mc,
   return groups;
 }
 
+/// The per-patch variant of the zero elements' first-order shape: every patch that bounds a block
+/// of zero extent across it (or has a zero extent itself) stays planar on its own, affine in the
+/// quantized in-plane coordinates; patch sides and block faces are not held straight or planar
+/// across patches. A zero slab may then fold along the arcs between its patches (a bent plate,
+/// still star-shaped from a point on the fold), which the per-face plan forbids. Weaker
+/// conditions, so more plans exist; whether the cones are positive is left to their exact checks.
+std::vector<AffineGroup> patch_planes(const MotorcycleComplex& mc,
+                                      const std::vector<std::int64_t>& length, const Layout& lay) {
+  std::vector<AffineGroup> groups;
+  for (int p = 0; p < mc.n_patches(); ++p) {
+    const Patch& patch = mc.patches[p];
+    bool zero = false;
+    for (int side = 0; side < 2; ++side) {
+      const BlockId b = patch.blocks[side];
+      if (!b.is_valid() || patch.side[side] == kNoDir) continue;
+      const int k = dir_axis(patch.side[side]);
+      zero = zero || lay.qbox_lo[b.idx][k] == lay.qbox_hi[b.idx][k];
+    }
+    for (std::size_t r = 0; r < patch.sides.size() && r < 2; ++r) {
+      std::int64_t sum = 0;
+      for (HalfArcId ha : patch.sides[r].halfarcs) sum += length[ha.arc().idx];
+      zero = zero || sum == 0;
+    }
+    if (!zero) continue;
+    const HalfPatchId hp(PatchId(p), 0);
+    auto loop = halfpatch_loop(mc, lay.occ, hp);
+    if (!loop) continue;  // zero_elements() already reported a malformed patch
+    const int normal = dir_axis(halfpatch_normal(mc, hp));
+    AffineGroup g;
+    for (const LoopNode& x : *loop) {
+      g.elements.push_back(3 * x.occurrence + normal);
+      g.uv.push_back({lay.quantized[x.occurrence][(normal + 1) % 3],
+                      lay.quantized[x.occurrence][(normal + 2) % 3]});
+    }
+    groups.push_back(std::move(g));
+  }
+  return groups;
+}
+
 /// The implication graph of the strict inequalities of the zero arcs over literals (class, sign)
 /// and the zero literal, and its topological order.
 class ImplicationGraph {
@@ -435,7 +474,8 @@ void Layout::set_epsilon(const Rational& e) {
     for (int k = 0; k < 3; ++k) position[o][k] = Rational(quantized[o][k]) + e * dhat[o][k];
 }
 
-Result<Layout> plan_layout(const MotorcycleComplex& mc, const std::vector<std::int64_t>& length) {
+Result<Layout> plan_layout(const MotorcycleComplex& mc, const std::vector<std::int64_t>& length,
+                           bool folded_plan) {
   Layout lay;
   lay.occ.begin.assign(mc.n_nodes() + 1, 0);
   for (int n = 0; n < mc.n_nodes(); ++n)
@@ -461,11 +501,18 @@ Result<Layout> plan_layout(const MotorcycleComplex& mc, const std::vector<std::i
   auto d = displacements(mc, length, *ends, tied, n_el, lay.plan);
   if (!d) {
     auto affine = detail::affine_displacements(mc, length, *ends, *groups, uf, n_el);
+    if (!affine && folded_plan) {
+      // Last, planar patches only (slabs may fold along arcs).
+      auto folded =
+          detail::affine_displacements(mc, length, *ends, patch_planes(mc, length, lay), uf, n_el);
+      if (folded) lay.plan.folded = true;
+      affine = std::move(folded);  // its conflict, if any, is the one that must be resolved
+    }
     if (!affine) {
-      // The affine plan is the weaker one: its conflict (when it names one) is what a
+      // The per-patch plan is the weakest: its conflict (when it names one) is what a
       // re-quantization has to resolve.
       Error e = d.error();
-      e.message += " (" + affine.error().message + ")";
+      e.message += " (no affine plan, per face or per patch: " + affine.error().message + ")";
       if (!affine.error().offending.empty()) e.offending = affine.error().offending;
       return e;
     }

@@ -55,7 +55,10 @@ struct Layout {
 /// critical entities, the implication graph of the zero arcs and a topological order. Fails
 /// (StageFailed, offending = arc ids) if the zero arcs cannot be collapsed or the lengths are
 /// inconsistent on a block.
-Result<Layout> plan_layout(const MotorcycleComplex& mc, const std::vector<std::int64_t>& length);
+/// `folded`: when neither the tied nor the per-face affine plan has a solution, try the per-patch
+/// plan (zero slabs may fold along arcs; CollapsePlan::folded).
+Result<Layout> plan_layout(const MotorcycleComplex& mc, const std::vector<std::int64_t>& length,
+                           bool folded = true);
 
 /// Exact checks of a layout, independent of how it was found: every arc occurrence has its
 /// quantized length and a positive layout length along its direction (zero arcs stay

@@ -77,7 +77,11 @@ Result<bool> check_blocks(const MotorcycleComplex& mc, const Layout& lay) {
         const bool lo = sec.position[k] == block.lo[k], hi = sec.position[k] == block.hi[k];
         if ((lo && q[k] != lay.qbox_lo[b][k]) || (hi && q[k] != lay.qbox_hi[b][k])) {
           return failure("node " + std::to_string(n) + " moves to another side of block " +
-                         std::to_string(b) + "'s box (axis " + std::to_string(k) + ": seamless " + to_string(sec.position[k]) + " in [" + to_string(block.lo[k]) + ", " + to_string(block.hi[k]) + "], quantized " + std::to_string(q[k]) + " in [" + std::to_string(lay.qbox_lo[b][k]) + ", " + std::to_string(lay.qbox_hi[b][k]) + "])");
+                         std::to_string(b) + "'s box (axis " + std::to_string(k) + ": seamless " +
+                         to_string(sec.position[k]) + " in [" + to_string(block.lo[k]) + ", " +
+                         to_string(block.hi[k]) + "], quantized " + std::to_string(q[k]) + " in [" +
+                         std::to_string(lay.qbox_lo[b][k]) + ", " +
+                         std::to_string(lay.qbox_hi[b][k]) + "])");
         }
       }
       const Vec3Q& x = lay.position[o];
@@ -106,8 +110,8 @@ Result<bool> check_patches(const MotorcycleComplex& mc, const Layout& lay) {
       const Vec3Q t = xb - tr.rotation.apply(xa);
       for (int k = 0; k < 3; ++k) {
         if (!is_integer(t[k]))
-          return failure("the translation across patch " +
-                         std::to_string(l.halfpatch.patch().idx) + " is not integer: " + vec(t));
+          return failure("the translation across patch " + std::to_string(l.halfpatch.patch().idx) +
+                         " is not integer: " + vec(t));
       }
       const auto [it, fresh] = translation.emplace(l.halfpatch.idx, t);
       if (!fresh && !(it->second == t)) {

@@ -109,6 +109,10 @@ double max_margin(const std::vector<Lin>& rows, std::map<int, int>& column,
   return sol[t];
 }
 
+std::string arc_kind(const Arc& a) {
+  return a.singular ? " (singular)" : a.feature ? " (feature)" : a.boundary ? " (boundary)" : "";
+}
+
 /// A minimal set of zero-arc rows without a common solution (deletion filter: drop a row, keep it
 /// dropped if the rest is still infeasible), as the arcs of those rows. A diagnostic only: it
 /// names the arcs whose lower bound a re-quantization would have to raise; the refusal itself
@@ -185,7 +189,8 @@ Result<std::vector<Rational>> affine_displacements(const MotorcycleComplex& mc,
       if (dir_sign(d) < 0) add_scaled(r, Lin(r), Rational(-2));
       if (r.empty()) {
         return make_error(ErrorCode::StageFailed,
-                          "the affine plan leaves zero arc " + std::to_string(a) + " at length 0",
+                          "the plan's equations leave zero arc " + std::to_string(a) +
+                              arc_kind(mc.arcs[a]) + " at length 0",
                           {a});
       }
       rows.push_back(std::move(r));
@@ -199,10 +204,10 @@ Result<std::vector<Rational>> affine_displacements(const MotorcycleComplex& mc,
     const std::vector<int> conflict = conflicting_arcs(rows, row_arc);
     std::string names;
     for (std::size_t i = 0; i < conflict.size() && i < 12; ++i)
-      names += (i ? ", " : "") + std::to_string(conflict[i]);
+      names += (i ? ", " : "") + std::to_string(conflict[i]) + arc_kind(mc.arcs[conflict[i]]);
     if (conflict.size() > 12) names += ", ...";
     return make_error(ErrorCode::StageFailed,
-                      "no affine plan either: the strict inequalities of zero arcs " + names +
+                      "the strict inequalities of zero arcs " + names +
                           " have no common solution (a minimal conflicting set; at least one of "
                           "them needs length >= 1)",
                       conflict);

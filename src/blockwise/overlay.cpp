@@ -48,7 +48,7 @@ namespace {
 PatchSide patch_side(const MotorcycleComplex& mc, HalfPatchId hp) {
   const Patch& patch = mc.patches[hp.patch().idx];
   return {hp.patch().idx, (hp.side() == 1 && !patch.boundary) ? patch.transition.inverse()
-                                                               : Transition::identity()};
+                                                              : Transition::identity()};
 }
 
 /// Per mesh edge: the one patch whose faces contain it (-1: none, -2: an arc edge).
@@ -62,8 +62,10 @@ std::vector<int> edge_patches(const ParamMesh& pm, const MotorcycleComplex& mc) 
       if (!hp.is_valid()) hp = mc.halfface_halfpatch[2 * f + 1];
       if (!hp.is_valid()) continue;
       ++walls;
-      if (patch == -1) patch = hp.patch().idx;
-      else if (patch != hp.patch().idx) patch = -2;
+      if (patch == -1)
+        patch = hp.patch().idx;
+      else if (patch != hp.patch().idx)
+        patch = -2;
     }
     out[e] = walls == 0 ? -1 : (walls == 2 && patch >= 0 ? patch : -2);
   }
@@ -135,7 +137,8 @@ PatchSide patch_side_at_edge(const Naming& nm, int e, int t) {
     // edge_tets[k] lies between edge_faces[k] and edge_faces[k + 1]: walk to a wall face.
     const int f = faces[k % nf];
     const int h = m.halfface_tet(2 * f) == tets[k % nt] ? 2 * f : 2 * f + 1;
-    if (nm.mc.halfface_halfpatch[h].is_valid()) return patch_side(nm.mc, nm.mc.halfface_halfpatch[h]);
+    if (nm.mc.halfface_halfpatch[h].is_valid())
+      return patch_side(nm.mc, nm.mc.halfface_halfpatch[h]);
     k = (k + nt - 1) % nt;
   }
   return {};

@@ -60,8 +60,8 @@ struct TetContext {
   int tet = -1, block = -1;
   std::array<Vec3Q, 4> s;  // corners in the block chart
   std::array<int, 4> vid{};
-  std::array<int, 4> face{};       // mesh face ids, per local face
-  std::array<PatchSide, 4> side;   // per local face (patch -1 inside the block)
+  std::array<int, 4> face{};      // mesh face ids, per local face
+  std::array<PatchSide, 4> side;  // per local face (patch -1 inside the block)
 };
 
 struct Naming {

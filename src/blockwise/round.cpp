@@ -46,8 +46,8 @@ int round_new_vertices(const MotorcycleComplex& mc, OverlayMesh& ov, int nv) {
     if (bt == br) return base;
     // Across the patch: x_t = R x_ref + t with R the patch rotation and t integer.
     const Patch& patch = mc.patches[ov.vertex_patch[v]];
-    const Rotation rot = patch.blocks[0].idx == br ? patch.transition.rotation
-                                                   : patch.transition.rotation.inverse();
+    const Rotation rot =
+        patch.blocks[0].idx == br ? patch.transition.rotation : patch.transition.rotation.inverse();
     const Vec3Q shift = original[corner] - rot.apply(original[r]);
     return rot.apply(base) + shift;
   };
@@ -61,8 +61,8 @@ int round_new_vertices(const MotorcycleComplex& mc, OverlayMesh& ov, int nv) {
       continue;
     }
     const Patch& patch = mc.patches[ov.vertex_patch[v]];
-    const Rotation rot = patch.blocks[0].idx == br ? patch.transition.rotation
-                                                   : patch.transition.rotation.inverse();
+    const Rotation rot =
+        patch.blocks[0].idx == br ? patch.transition.rotation : patch.transition.rotation.inverse();
     if (!integral(original[c] - rot.apply(original[ref[v]]))) exact[v] = 1;
   }
   // Keep rounding only where every tet stays positive; repeat, since reverting a vertex changes

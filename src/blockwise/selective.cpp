@@ -33,8 +33,8 @@ struct Round {
   OverlayMesh out;
   Registry reg;
   std::unordered_map<int, std::vector<std::vector<int>>> face_polys;  // from clipped tets
-  std::unordered_map<int, std::vector<int>> edge_points;               // new vertices on edges
-  std::vector<std::vector<OutTet>> result;                             // per input tet
+  std::unordered_map<int, std::vector<int>> edge_points;              // new vertices on edges
+  std::vector<std::vector<OutTet>> result;                            // per input tet
   explicit Round(const ParamMesh& pm) : reg(pm, out), result(pm.mesh.n_tets()) {}
 };
 
@@ -92,9 +92,9 @@ Result<bool> emit_pieces(const Naming& nm, const TetContext& c, const Pieces& pc
       for (int j = 1; j + 1 < m; ++j) {
         const int a = f[first], b = f[(first + j) % m], d = f[(first + j + 1) % m];
         if (orient3d(p.v[apex], p.v[a], p.v[b], p.v[d]) != Sign::Positive) {
-          return make_error(ErrorCode::StageFailed, "blockwise: a piece of tet " +
-                                                        std::to_string(c.tet) +
-                                                        " gives a non-positive tet (clipping defect)");
+          return make_error(ErrorCode::StageFailed,
+                            "blockwise: a piece of tet " + std::to_string(c.tet) +
+                                " gives a non-positive tet (clipping defect)");
         }
         emit_tet({&loc[apex], &loc[a], &loc[b], &loc[d]}, rd.result[c.tet]);
       }
@@ -168,7 +168,8 @@ Result<bool> face_triangles(const Naming& nm, const TetContext& c, const BlockCo
     return true;
   }
   subdivided = true;
-  const Vec3Q g = Rational(1, 3) * (c.s[kTetFace[i][0]] + c.s[kTetFace[i][1]] + c.s[kTetFace[i][2]]);
+  const Vec3Q g =
+      Rational(1, 3) * (c.s[kTetFace[i][0]] + c.s[kTetFace[i][1]] + c.s[kTetFace[i][2]]);
   auto gid = name_point(nm, c, g, to_double(g), 1u << i, rd.reg);
   if (!gid) return gid.error();
   auto gk = local_of(*gid, g);
@@ -229,11 +230,11 @@ void input_vertex_patches(const Naming& nm, OverlayMesh& out) {
     HalfPatchId hp = nm.mc.halfface_halfpatch[2 * f];
     if (!hp.is_valid()) hp = nm.mc.halfface_halfpatch[2 * f + 1];
     if (!hp.is_valid()) continue;
-    for (int v : m.face_vertices(f)) vp[v] = vp[v] == -1 || vp[v] == hp.patch().idx ? hp.patch().idx : -2;
+    for (int v : m.face_vertices(f))
+      vp[v] = vp[v] == -1 || vp[v] == hp.patch().idx ? hp.patch().idx : -2;
   }
   std::copy(vp.begin(), vp.end(), out.vertex_patch.begin());
 }
-
 
 /// The final mesh: the tets of every input tet, new vertices that no tet uses (centroids of tets
 /// clipped later) dropped, input vertices kept with their ids.
@@ -267,7 +268,8 @@ OverlayMesh collect(const Naming& nm, Round& rd) {
 
 /// Unclipped tets that a newly clipped tet t may have put points on: its face neighbours and the
 /// tets around its edges.
-void mark_around(const TetMesh& m, int t, const std::vector<char>& clipped, std::vector<char>& dirty) {
+void mark_around(const TetMesh& m, int t, const std::vector<char>& clipped,
+                 std::vector<char>& dirty) {
   for (int i = 0; i < 4; ++i) {
     const int nb = m.halfface_tet(m.tet_halfface(t, i) ^ 1);
     if (nb >= 0 && !clipped[nb]) dirty[nb] = 1;
@@ -293,7 +295,8 @@ Result<OverlayMesh> build_overlay(const ParamMesh& pm, const MotorcycleComplex& 
       if (!v) return v.error();
       phi[t][i] = std::move(v).value();
     }
-    if (orient3d(phi[t][0], phi[t][1], phi[t][2], phi[t][3]) != Sign::Positive) to_clip.push_back(t);
+    if (orient3d(phi[t][0], phi[t][1], phi[t][2], phi[t][3]) != Sign::Positive)
+      to_clip.push_back(t);
   }
   Round rd(pm);
   rd.out.vertex_patch.assign(pm.mesh.n_vertices(), -1);

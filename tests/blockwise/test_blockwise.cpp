@@ -287,5 +287,33 @@ TEST(Blockwise, KernelCentresReachTheQuantizationOfATiltedZeroBlock) {
   EXPECT_EQ(b->igm.report.expected_hexes, c.q.hexes);
 }
 
+// A polycube at maximal coarseness where no per-face affine plan exists: a zero strip's long side
+// must kink at a T-junction node (one zero slab on each side, each held by a singular arc), so
+// the zero slab folds along the arc between two of its patches. The per-patch plan lets it; the
+// cones are then found in the kernels and the exact checker decides.
+TEST(Blockwise, FoldedPlanWhereNoPerFacePlanExists) {
+  GenerateOptions g;
+  g.shape = ShapeKind::Polycube;
+  g.random_boxes = 3;
+  g.seed = 32;
+  const Case c = traced_case(g, 0.0, ArcRange::NonNegative);
+  ASSERT_GT(c.q.zero_arcs, 0);
+  BlockwiseOptions per_face = paranoid();
+  per_face.folded_plan = false;
+  auto before =
+      compute_blockwise_igm(c.complex.mesh, c.complex.analysis, c.complex.mc, c.q.length, per_face);
+  ASSERT_FALSE(before.ok());
+  EXPECT_EQ(before.error().code, ErrorCode::StageFailed);
+  for (int a : before.error().offending) EXPECT_EQ(c.q.length[a], 0);
+  auto b = compute_blockwise_igm(c.complex.mesh, c.complex.analysis, c.complex.mc, c.q.length,
+                                 paranoid());
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_TRUE(b->report.plan.folded);
+  EXPECT_TRUE(b->igm.report.valid_igm) << b->igm.report.check.reason;
+  EXPECT_EQ(b->igm.report.hexes, c.q.hexes);
+  EXPECT_EQ(b->igm.report.expected_hexes, c.q.hexes);
+  EXPECT_EQ(b->igm.report.method, "blockwise");
+}
+
 }  // namespace
 }  // namespace hexquant
