@@ -132,7 +132,8 @@ void register_optimize(CLI::App& app, Commands& commands) {
   cmd->add_option("--hausdorff-accuracy", o->hausdorff_accuracy,
                   "Relative accuracy of the reported Hausdorff distance (default 0.01)")
       ->check(CLI::Range(1e-6, 1.0));
-  cmd->add_option("--time-limit", o->time_limit, "Seconds for the stage (default 120)")
+  cmd->add_option("--time-limit", o->time_limit,
+                  "CPU seconds for the stage (default 120; process CPU time, so load-independent)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--keep-invalid", o->keep_invalid,
                 "Write the mesh even if hexes stay non-positive (exit code stays 1)");

@@ -73,6 +73,7 @@ Json optimize_report_json(const OptimizeReport& r) {
   for (const auto& [name, s] : r.seconds) secs[name] = s;
   j["phase_seconds"] = secs;
   j["seconds"] = r.total_seconds;
+  j["cpu_seconds"] = r.total_cpu_seconds;
   return j;
 }
 

@@ -23,8 +23,8 @@ struct Workspace {
   OptimizeReport& report;
   std::vector<std::int8_t> status;  // current per-hex status (hex_status_of)
   std::vector<char> use58;          // hexes whose 58 tets enter the energy
-  Stopwatch clock;
-  std::vector<char> pinned;  // held where they are for now (boundary recovery); empty: none
+  CpuStopwatch clock;               // the stage's budget (options.time_limit_seconds) is CPU time
+  std::vector<char> pinned;         // held where they are for now (boundary recovery); empty: none
   bool movable(int v) const {
     if (!pinned.empty() && pinned[v]) return false;
     return cls[v].kind == VertexKind::Interior || cls[v].kind == VertexKind::Surface ||

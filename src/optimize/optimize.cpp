@@ -474,6 +474,7 @@ void verify(Workspace& ws, const HexMesh& input, const std::vector<std::int8_t>&
 Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceReference& ref,
                                          const OptimizeOptions& o) {
   Stopwatch total, sw;
+  const CpuStopwatch total_cpu;
   if (mesh.hexes.empty()) return input_error("the hex mesh has no hexes");
   for (const auto& h : mesh.hexes)
     for (int v : h)
@@ -500,9 +501,16 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
   rep.before = measure(mesh, topo, proj, cls, o, &status);
   phase_time(rep, "measure_before", sw);
 
-  Workspace ws{
-      mesh,        topo, proj, cls, o, rep, std::move(status), std::vector<char>(mesh.n_hexes(), 0),
-      Stopwatch(), {}};
+  Workspace ws{mesh,
+               topo,
+               proj,
+               cls,
+               o,
+               rep,
+               std::move(status),
+               std::vector<char>(mesh.n_hexes(), 0),
+               CpuStopwatch(),
+               {}};
   const std::vector<std::int8_t> status0 = ws.status;
 
   // Snap constrained vertices that are not on their entity (meshes of other tools; extracted
@@ -566,6 +574,7 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
   if (rep.stop_reason.empty())
     rep.stop_reason = rep.unfixed.empty() ? "all hexes positive" : "hexes left non-positive";
   rep.total_seconds = total.seconds();
+  rep.total_cpu_seconds = total_cpu.seconds();
   res.mesh = std::move(ws.mesh);
   return res;
 }

@@ -136,6 +136,10 @@ struct OptimizeOptions {
   bool hausdorff = true;
   /// Snap/verification tolerance for boundary vertices, relative to the bbox diagonal.
   double surface_tolerance = 1e-9;
+  /// Budget of the whole stage in process CPU seconds (CpuStopwatch: all threads; the result
+  /// does not depend on how loaded the machine is). Each untangle() call gets what is left, at
+  /// most 60 CPU s and at least 1. Phases check it between their steps, so the stage may
+  /// overrun it by one step.
   double time_limit_seconds = 120;
   Logger logger;
 };
@@ -182,7 +186,8 @@ struct OptimizeReport {
   bool volume_error_grew = false;
   std::vector<UnfixedHex> unfixed;
   std::vector<std::pair<std::string, double>> seconds;  // per phase
-  double total_seconds = 0;
+  double total_seconds = 0;                             // wall clock
+  double total_cpu_seconds = 0;  // process CPU time (what time_limit_seconds limits)
   std::string stop_reason;
 };
 

@@ -216,10 +216,11 @@ struct Run {
   Prepared p;
   UntangleReport& report;
   Stopwatch clock;
+  CpuStopwatch cpu;  // the budget's clock: load-independent
   std::vector<double> x, yt, xt;
 
   bool out_of_time() const {
-    return (opt.time_limit_seconds > 0 && clock.seconds() > opt.time_limit_seconds) ||
+    return (opt.time_limit_seconds > 0 && cpu.seconds() > opt.time_limit_seconds) ||
            (opt.should_stop && opt.should_stop());
   }
   const char* why_out_of_time() const {
@@ -295,6 +296,7 @@ void finish_report(Run& run, const Stats& st) {
     if (!(d > run.opt.min_det)) r.stalled.push_back(t);
   }
   r.seconds = run.clock.seconds();
+  r.cpu_seconds = run.cpu.seconds();
 }
 
 }  // namespace
@@ -319,7 +321,7 @@ UntangleReport untangle(const SimplexSet& simplices, const AffineMap& map, std::
   for (int c : map.col)
     if (c < 0 || c >= map.n_unknowns) return invalid("unknown out of range");
 
-  Run run{simplices, map, options, prepare(simplices, map), report, {}, {}, {}, {}};
+  Run run{simplices, map, options, prepare(simplices, map), report, {}, {}, {}, {}, {}};
   for (int t = 0; t < nt; ++t) report.skipped += run.p.state[t] < 0;
   map.eval(y, run.x);
   for (int t = 0; t < nt; ++t) {

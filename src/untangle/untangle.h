@@ -28,6 +28,7 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <cstddef>
+#include <ctime>
 #include <functional>
 #include <memory>
 #include <string>
@@ -36,6 +37,21 @@
 #include "core/log.h"
 
 namespace hexquant {
+
+/// Process CPU-time stopwatch in seconds: the clock of every budget of the untangler and of its
+/// callers (the geometry stage). std::clock is the CPU time of all threads of the process, so a
+/// budget means an amount of work that does not shrink when other processes load the machine;
+/// with TBB on k cores a budget of B CPU seconds is about B / k wall seconds on an idle machine
+/// (idle TBB workers sleep, they do not accrue CPU time for long).
+class CpuStopwatch {
+ public:
+  CpuStopwatch() : start_(std::clock()) {}
+  double seconds() const { return static_cast<double>(std::clock() - start_) / CLOCKS_PER_SEC; }
+  void reset() { start_ = std::clock(); }
+
+ private:
+  std::clock_t start_;
+};
 
 /// Point coordinates x in R^{3P} (point p, coordinate k at 3p+k) as an affine function of the
 /// unknowns y in R^n: x = L y + c, L sparse, stored by rows (row r = coordinate r of x). A row
@@ -77,7 +93,7 @@ struct UntangleOptions {
   double newton_tolerance = 1e-6;  // a round ends when the Newton decrement is below this * E
   double min_det = 0;     // "positive" means det J_t > min_det (relative to the target, det 1)
   int stall_rounds = 20;  // rounds without progress while tangled -> give up ("stalled")
-  double time_limit_seconds = 60;       // wall-clock budget (0 = none)
+  double time_limit_seconds = 60;       // CPU-time budget, CpuStopwatch (0 = none)
   bool improve_after_untangled = true;  // keep minimizing f_eps (quality) once all are positive,
                                         // never letting a positive simplex invert (line search)
   double convergence = 1e-5;  // untangled and |E_start - E_end| <= convergence * E_end: done
@@ -109,7 +125,8 @@ struct UntangleReport {
   std::string stop_reason;   // "untangled+converged", "untangled", "stalled", "time limit",
                              // "max rounds", "budget", "no movable simplex", "solver failed: why",
                              // "invalid input: why"
-  double seconds = 0;
+  double seconds = 0;        // wall-clock seconds of the call
+  double cpu_seconds = 0;    // process CPU seconds of the call (what time_limit_seconds limits)
 };
 
 /// Minimizes sum_t w_t f_eps(J_t) over y with Garanzha's eps-continuation, starting from y

@@ -7,7 +7,9 @@
 #include <tbb/global_control.h>
 
 #include <Eigen/Dense>
+#include <chrono>
 #include <random>
+#include <thread>
 
 #include "core/predicates.h"
 #include "untangle/energy.h"
@@ -281,6 +283,48 @@ TEST(Untangle, ACallersBudgetStopsTheRun) {
       EXPECT_EQ(r.inverted, before);
     }
   }
+}
+
+// time_limit_seconds is a CPU-time budget: waiting (here a should_stop callback that sleeps
+// 20 ms before every Newton step, as a loaded machine would make the run wait) does not use it
+// up, so the run ends the way it would on an idle machine although its wall time exceeds the
+// limit many times. A limit the run's own work exceeds still stops it ("time limit").
+TEST(Untangle, TheTimeLimitIsCpuTimeNotWallTime) {
+  const Grid g = make_grid(4);
+  const SimplexSet s = ideal_simplices(g);
+  const AffineMap map = AffineMap::with_fixed_points(g.boundary, flatten(g.p));
+  const std::vector<double> x0 = scrambled(g, 2, 0.9, false);
+  ASSERT_GT(exact_non_positive(g, x0), 0);
+  auto start = [&] {
+    std::vector<double> y;
+    for (int v = 0; v < static_cast<int>(g.p.size()); ++v)
+      if (!g.boundary[v]) y.insert(y.end(), {x0[3 * v], x0[3 * v + 1], x0[3 * v + 2]});
+    return y;
+  };
+  std::vector<double> free_run = start();
+  const UntangleReport unlimited = untangle(s, map, free_run, UntangleOptions{});
+  ASSERT_EQ(unlimited.stop_reason, "untangled+converged");
+  UntangleOptions o;
+  o.time_limit_seconds = 0.1;
+  ASSERT_LT(unlimited.cpu_seconds, 0.5 * o.time_limit_seconds) << "the problem must be cheap";
+  o.should_stop = [] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return false;
+  };
+  std::vector<double> y = start();
+  const UntangleReport r = untangle(s, map, y, o);
+  EXPECT_GT(r.seconds, 2 * o.time_limit_seconds) << "the waits must exceed the limit in wall time";
+  EXPECT_LT(r.cpu_seconds, o.time_limit_seconds);
+  EXPECT_EQ(r.stop_reason, unlimited.stop_reason);
+  EXPECT_EQ(r.newton_iterations, unlimited.newton_iterations);
+  EXPECT_EQ(y, free_run);  // deterministic: the same result as without waits
+  // The work itself is measured: a limit below it stops the run.
+  UntangleOptions tiny;
+  tiny.time_limit_seconds = 1e-9;
+  std::vector<double> y2 = start();
+  const UntangleReport stopped = untangle(s, map, y2, tiny);
+  EXPECT_EQ(stopped.stop_reason, "time limit");
+  EXPECT_LT(stopped.newton_iterations, unlimited.newton_iterations);
 }
 
 TEST(Untangle, AValidStartStaysValidWhileImproving) {
