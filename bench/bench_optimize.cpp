@@ -332,6 +332,7 @@ void synthetic(const Config& c) {
     }
     OptimizeOptions oo;
     oo.hausdorff = false;
+    if (c.verbose) oo.logger = Logger::stderr_logger(LogLevel::Verbose);
     Stopwatch sw;
     const double c0 = cpu_seconds();
     auto r = optimize_hex_mesh(m, ref, oo);
@@ -343,6 +344,12 @@ void synthetic(const Config& c) {
     std::printf("%8d %8d %10.3f %10.3f %12.1f %4d->%-4d %9.3f\n", n, m.n_hexes(), cpu, sw.seconds(),
                 1e6 * cpu / m.n_hexes(), r->report.before.quality.nonpositive,
                 r->report.after.quality.nonpositive, r->report.after.quality.min_sj);
+    if (c.verbose) {
+      std::string phases = "  phases (wall s):";
+      for (const auto& [name, sec] : r->report.seconds)
+        phases += " " + name + " " + std::to_string(sec);
+      std::printf("%s\n", phases.c_str());
+    }
     pts.push_back({std::log(static_cast<double>(m.n_hexes())), std::log(cpu)});
   }
   if (pts.size() >= 2) {

@@ -244,18 +244,20 @@ double pair_bound(const Vec3d* c, const Tri& a, const Tri& b, const Vec3d& e0, c
   return std::max(hull_max(side_a, na_pts, a, cap), hull_max(side_b, nb_pts, b, cap));
 }
 
+}  // namespace
+
 /// The star of each triangle vertex (vertices identified by equal coordinates), for the bound
 /// near a vertex of a flat region: if the star lies within `delta` of a plane through the vertex
 /// and its projection covers the disc of radius `radius` around the vertex (the projected fan
 /// turns once around it), every point q whose projection is in that disc is within
 /// |dist(q, plane)| + delta of the star.
-struct Stars {
+struct TriangleStars {
   std::vector<Vec3d> point;                 // unique vertices
   std::vector<std::array<int, 3>> corner;   // per triangle: vertex ids
   std::vector<Vec3d> normal;                // unit, per vertex (zero if unusable)
   std::vector<double> delta, radius;        // per vertex
 
-  explicit Stars(const std::vector<Tri>& tris) {
+  explicit TriangleStars(const std::vector<Tri>& tris) {
     std::vector<std::pair<std::array<double, 3>, int>> keys;
     keys.reserve(3 * tris.size());
     for (int t = 0; t < static_cast<int>(tris.size()); ++t)
@@ -322,15 +324,27 @@ struct Stars {
   }
 };
 
-}  // namespace
+std::shared_ptr<const TriangleStars> triangle_stars(
+    const std::vector<std::array<Vec3d, 3>>& triangles) {
+  return std::make_shared<const TriangleStars>(triangles);
+}
 
 HausdorffBound hausdorff_quads(const std::vector<std::array<Vec3d, 4>>& quads,
                                const TriangleTree& tree,
                                const std::vector<std::array<Vec3d, 3>>& triangles, double relative,
                                double absolute, std::int64_t max_evaluations) {
+  if (quads.empty() || tree.empty()) return {};
+  const TriangleStars stars(triangles);
+  return hausdorff_quads(quads, tree, triangles, stars, relative, absolute, max_evaluations);
+}
+
+HausdorffBound hausdorff_quads(const std::vector<std::array<Vec3d, 4>>& quads,
+                               const TriangleTree& tree,
+                               const std::vector<std::array<Vec3d, 3>>& triangles,
+                               const TriangleStars& stars, double relative, double absolute,
+                               std::int64_t max_evaluations) {
   HausdorffBound out;
   if (quads.empty() || tree.empty()) return out;
-  const Stars stars(triangles);
   // One distance query (the realized maximum `out.lower` is updated).
   auto eval = [&](const Vec3d& p, Sample& smp, int hint) {
     const ClosestPoint c = tree.closest(p, hint);

@@ -72,5 +72,16 @@ HausdorffBound hausdorff_quads(const std::vector<std::array<Vec3d, 4>>& quads,
                                const std::vector<std::array<Vec3d, 3>>& triangles, double relative,
                                double absolute,
                                std::int64_t max_evaluations = std::int64_t{1} << 22);
+/// The per-vertex star data of a triangle soup that hausdorff_quads derives from `triangles`
+/// (sorting all corners): built once by a caller that measures many quad sets against one soup.
+struct TriangleStars;
+std::shared_ptr<const TriangleStars> triangle_stars(
+    const std::vector<std::array<Vec3d, 3>>& triangles);
+/// The same with the stars of `triangles` given (triangle_stars(triangles)).
+HausdorffBound hausdorff_quads(const std::vector<std::array<Vec3d, 4>>& quads,
+                               const TriangleTree& tree,
+                               const std::vector<std::array<Vec3d, 3>>& triangles,
+                               const TriangleStars& stars, double relative, double absolute,
+                               std::int64_t max_evaluations = std::int64_t{1} << 22);
 
 }  // namespace hexquant::extract_detail

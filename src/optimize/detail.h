@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "extract/distance.h"
@@ -75,12 +76,19 @@ class SurfaceProjector {
   Vec3d curve_direction(int edge) const;                   // unit
   const std::vector<std::array<Vec3d, 3>>& boundary_triangles() const { return boundary_tris_; }
   const TriangleTree& boundary_tree() const { return boundary_; }
+  /// The boundary soup's star data for hausdorff_quads, built on first use (once per stage run:
+  /// building it sorts every boundary corner, too much for each of many per-quad measurements).
+  const extract_detail::TriangleStars& boundary_stars() const {
+    if (!stars_) stars_ = extract_detail::triangle_stars(boundary_tris_);
+    return *stars_;
+  }
 
  private:
   const SurfaceReference& ref_;
   std::vector<TriangleTree> patch_trees_, curve_trees_;
   TriangleTree boundary_, interior_, curves_, corners_;
   std::vector<std::array<Vec3d, 3>> boundary_tris_;
+  mutable std::shared_ptr<const extract_detail::TriangleStars> stars_;
 };
 
 /// Classifies every hex vertex (hexopt.md §4). Hex boundary vertices: Corner within `tol` of an

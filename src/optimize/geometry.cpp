@@ -133,20 +133,33 @@ std::vector<int> hexes_touching(const Workspace& ws, const std::vector<int>& fre
   return out;
 }
 
-int revert_closure(Workspace& ws, const HexMesh& prev, const std::vector<std::int8_t>& floor,
-                   std::vector<int> hexes) {
+namespace {
+
+template <typename T>
+void size_scratch(std::vector<T>& v, int n, T fill) {
+  if (static_cast<int>(v.size()) != n) v.assign(n, fill);
+}
+
+/// The revert closure with the previous positions and the floors as functions: prev(v) is the
+/// position to restore (nullptr: v did not move), floor(h) the status hex h must keep. Costs in
+/// proportion to the hexes visited (the queue marks are the workspace's scratch).
+template <typename Prev, typename Floor>
+int revert_closure_with(Workspace& ws, const Prev& prev, const Floor& floor,
+                        std::vector<int> hexes) {
   int restored = 0;
-  std::vector<char> queued(ws.mesh.n_hexes(), 0);
+  std::vector<char>& queued = ws.hex_mark;
+  size_scratch(queued, ws.mesh.n_hexes(), char{0});
   for (int h : hexes) queued[h] = 1;
   while (!hexes.empty()) {
     std::vector<int> next;
     for (int h : hexes) queued[h] = 0;
     for (int h : hexes) {
       ws.status[h] = hex_status_of(hex_corners(ws.mesh, h), ws.options.certificate_depth);
-      if (ws.status[h] >= floor[h]) continue;
+      if (ws.status[h] >= floor(h)) continue;
       for (int v : ws.mesh.hexes[h]) {
-        if (ws.mesh.vertices[v] == prev.vertices[v]) continue;
-        ws.mesh.vertices[v] = prev.vertices[v];
+        const Vec3d* p = prev(v);
+        if (p == nullptr || ws.mesh.vertices[v] == *p) continue;
+        ws.mesh.vertices[v] = *p;
         ++restored;
         for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
           if (!queued[*it]) {
@@ -161,11 +174,21 @@ int revert_closure(Workspace& ws, const HexMesh& prev, const std::vector<std::in
   return restored;
 }
 
-void snap_vertices(Workspace& ws, const std::vector<int>& verts, const HexMesh& before) {
-  for (int v : verts) {
+}  // namespace
+
+int revert_closure(Workspace& ws, const HexMesh& prev, const std::vector<std::int8_t>& floor,
+                   std::vector<int> hexes) {
+  return revert_closure_with(
+      ws, [&](int v) { return &prev.vertices[v]; }, [&](int h) { return floor[h]; },
+      std::move(hexes));
+}
+
+void snap_vertices(Workspace& ws, const std::vector<int>& verts, const std::vector<Vec3d>& before) {
+  for (std::size_t i = 0; i < verts.size(); ++i) {
+    const int v = verts[i];
     const VertexClass& c = ws.cls[v];
     if (c.kind != VertexKind::Surface && c.kind != VertexKind::Feature) continue;
-    const Vec3d x_new = ws.mesh.vertices[v], x_old = before.vertices[v];
+    const Vec3d x_new = ws.mesh.vertices[v], x_old = before[i];
     // Guard: incident hexes that are corner-positive before snapping stay so.
     std::vector<int> guard;
     for (auto [it, end] = ws.topo.hexes_of(v); it != end; ++it)
@@ -194,36 +217,48 @@ namespace {
 std::vector<int> linearized_untangle(Workspace& ws, const std::vector<int>& free,
                                      const std::vector<int>& hexes, const RoundBudget& budget,
                                      UntangleReport& rep) {
-  const int nv = ws.mesh.n_vertices();
+  // Local points: the corners of `hexes` (every free vertex is one), numbered in order of
+  // appearance; everything else is outside this problem. x = c + L y over these points only.
+  std::vector<int>& slot = ws.vertex_slot;
+  size_scratch(slot, ws.mesh.n_vertices(), -1);
+  std::vector<int> points;
+  for (int h : hexes)
+    for (int v : ws.mesh.hexes[h])
+      if (slot[v] < 0) {
+        slot[v] = static_cast<int>(points.size());
+        points.push_back(v);
+      }
+  const int np = static_cast<int>(points.size());
   AffineMap map;
-  map.constant.resize(3 * static_cast<std::size_t>(nv));
-  for (int v = 0; v < nv; ++v)
-    for (int k = 0; k < 3; ++k) map.constant[3 * v + k] = ws.mesh.vertices[v][k];
-  std::vector<int> first(nv, -1), count(nv, 0);
-  std::vector<std::array<Vec3d, 3>> frame(nv);
+  map.constant.resize(3 * static_cast<std::size_t>(np));
+  for (int p = 0; p < np; ++p)
+    for (int k = 0; k < 3; ++k) map.constant[3 * p + k] = ws.mesh.vertices[points[p]][k];
+  std::vector<int> first(np, -1), count(np, 0);
+  std::vector<std::array<Vec3d, 3>> frame(np);
   int n = 0;
   for (int v : free) {
     Vec3d t[3];
     const int d = tangent_frame(ws, v, ws.mesh.vertices[v], t);
     if (d == 0) continue;
-    first[v] = n;
-    count[v] = d;
-    for (int i = 0; i < d; ++i) frame[v][i] = t[i];
+    const int p = slot[v];
+    first[p] = n;
+    count[p] = d;
+    for (int i = 0; i < d; ++i) frame[p][i] = t[i];
     n += d;
   }
   map.n_unknowns = n;
-  map.row_begin.assign(3 * static_cast<std::size_t>(nv) + 1, 0);
-  for (int v = 0; v < nv; ++v)
+  map.row_begin.assign(3 * static_cast<std::size_t>(np) + 1, 0);
+  for (int p = 0; p < np; ++p)
     for (int k = 0; k < 3; ++k) {
-      const std::size_t r = 3 * static_cast<std::size_t>(v) + k;
+      const std::size_t r = 3 * static_cast<std::size_t>(p) + k;
       map.row_begin[r] = map.col.size();
-      for (int i = 0; i < count[v]; ++i) {
-        if (frame[v][i][k] == 0) continue;
-        map.col.push_back(first[v] + i);
-        map.coef.push_back(frame[v][i][k]);
+      for (int i = 0; i < count[p]; ++i) {
+        if (frame[p][i][k] == 0) continue;
+        map.col.push_back(first[p] + i);
+        map.coef.push_back(frame[p][i][k]);
       }
     }
-  map.row_begin[3 * static_cast<std::size_t>(nv)] = map.col.size();
+  map.row_begin[3 * static_cast<std::size_t>(np)] = map.col.size();
   // Simplices: the corner tets of every hex touching a free vertex, or its 58 tets.
   SimplexSet set;
   for (int h : hexes) {
@@ -231,8 +266,8 @@ std::vector<int> linearized_untangle(Workspace& ws, const std::vector<int>& free
     const int nt = ws.use58[h] ? 58 : 8;
     for (int i = 0; i < nt; ++i) {
       const auto& t = hex_tets58()[i];
-      set.tets.push_back({ws.mesh.hexes[h][t[0]], ws.mesh.hexes[h][t[1]], ws.mesh.hexes[h][t[2]],
-                          ws.mesh.hexes[h][t[3]]});
+      set.tets.push_back({slot[ws.mesh.hexes[h][t[0]]], slot[ws.mesh.hexes[h][t[1]]],
+                          slot[ws.mesh.hexes[h][t[2]]], slot[ws.mesh.hexes[h][t[3]]]});
       set.ref_inv.push_back(target_inverse(x, i));
       set.weight.push_back(8.0 / nt);
     }
@@ -251,13 +286,15 @@ std::vector<int> linearized_untangle(Workspace& ws, const std::vector<int>& free
                                 rep.eps_schedule.end());
   std::vector<int> moved;
   for (int v : free) {
-    if (count[v] == 0) continue;
+    const int q = slot[v];
+    if (count[q] == 0) continue;
     Vec3d p = ws.mesh.vertices[v];
-    for (int i = 0; i < count[v]; ++i) p += y[first[v] + i] * frame[v][i];
+    for (int i = 0; i < count[q]; ++i) p += y[first[q] + i] * frame[q][i];
     if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;
     ws.mesh.vertices[v] = p;
     moved.push_back(v);
   }
+  for (int v : points) slot[v] = -1;
   return moved;
 }
 
@@ -265,9 +302,13 @@ std::vector<int> linearized_untangle(Workspace& ws, const std::vector<int>& free
 
 UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
                               const RoundBudget& budget) {
-  const HexMesh start = ws.mesh;
-  const std::vector<std::int8_t> floor = ws.status;
+  // Only the free vertices move and only the hexes touching them change status: the snapshot is
+  // theirs (not a copy of the mesh), so a round costs in proportion to its free set.
+  std::vector<Vec3d> start(free.size());
+  for (std::size_t i = 0; i < free.size(); ++i) start[i] = ws.mesh.vertices[free[i]];
   const std::vector<int> hexes = hexes_touching(ws, free);
+  std::vector<std::int8_t> floor(hexes.size());
+  for (std::size_t i = 0; i < hexes.size(); ++i) floor[i] = ws.status[hexes[i]];
   // The tangent planes are a linearization: on a curved surface the projection back onto it can
   // fold what the untangler unfolded. Re-linearize at the projected positions and untangle again
   // (a few times, while some hex is not corner-positive); the last projection is flip-free
@@ -275,10 +316,18 @@ UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
   constexpr int kLinearizations = 4;
   UntangleReport rep;
   for (int it = 0; it < kLinearizations; ++it) {
-    const HexMesh before = ws.mesh;
+    std::vector<Vec3d> before(free.size());
+    for (std::size_t i = 0; i < free.size(); ++i) before[i] = ws.mesh.vertices[free[i]];
     const std::vector<int> moved = linearized_untangle(ws, free, hexes, budget, rep);
     if (it + 1 == kLinearizations) {
-      snap_vertices(ws, moved, before);
+      // moved is a subsequence of free: its positions before, in its order.
+      std::vector<Vec3d> moved_before;
+      moved_before.reserve(moved.size());
+      for (std::size_t i = 0, j = 0; i < moved.size(); ++i) {
+        while (free[j] != moved[i]) ++j;
+        moved_before.push_back(before[j]);
+      }
+      snap_vertices(ws, moved, moved_before);
       break;
     }
     for (int v : moved)
@@ -290,8 +339,55 @@ UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
     // another linearization will not help either.
     if (all_positive || !rep.untangled) break;
   }
-  revert_closure(ws, start, floor, hexes);
+  std::vector<int>& vslot = ws.vertex_slot;
+  std::vector<int>& hslot = ws.hex_slot;
+  size_scratch(vslot, ws.mesh.n_vertices(), -1);
+  size_scratch(hslot, ws.mesh.n_hexes(), -1);
+  for (std::size_t i = 0; i < free.size(); ++i) vslot[free[i]] = static_cast<int>(i);
+  for (std::size_t i = 0; i < hexes.size(); ++i) hslot[hexes[i]] = static_cast<int>(i);
+  // Every hex the closure can visit touches a free vertex (only those are restored).
+  revert_closure_with(
+      ws, [&](int v) { return vslot[v] < 0 ? nullptr : &start[vslot[v]]; },
+      [&](int h) { return floor[hslot[h]]; }, hexes);
+  for (int v : free) vslot[v] = -1;
+  for (int h : hexes) hslot[h] = -1;
   return rep;
+}
+
+std::vector<std::vector<int>> split_free_set(Workspace& ws, const std::vector<int>& free,
+                                             const std::vector<int>& seed_hexes, int max_part) {
+  std::vector<std::vector<int>> parts;
+  if (static_cast<int>(free.size()) <= max_part) {
+    parts.push_back(free);
+    return parts;
+  }
+  std::vector<int>& part_of = ws.vertex_slot;  // -2: free, unassigned; >= 0: its part
+  size_scratch(part_of, ws.mesh.n_vertices(), -1);
+  for (int v : free) part_of[v] = -2;
+  // Breadth-first from the seeds' free corners (in seed order, then in free order for what no
+  // seed reaches) over free vertices that share a hex; a part closes at max_part vertices.
+  auto grow = [&](const std::vector<int>& from) {
+    std::vector<int> part;
+    const int id = static_cast<int>(parts.size());
+    for (int v : from)
+      if (part_of[v] == -2) {
+        part_of[v] = id;
+        part.push_back(v);
+      }
+    for (std::size_t i = 0; i < part.size() && static_cast<int>(part.size()) < max_part; ++i)
+      for (auto [it, end] = ws.topo.hexes_of(part[i]); it != end; ++it)
+        for (int w : ws.mesh.hexes[*it])
+          if (part_of[w] == -2 && static_cast<int>(part.size()) < max_part) {
+            part_of[w] = id;
+            part.push_back(w);
+          }
+    if (!part.empty()) parts.push_back(std::move(part));
+  };
+  for (int h : seed_hexes) grow({ws.mesh.hexes[h].begin(), ws.mesh.hexes[h].end()});
+  for (int v : free) grow({v});
+  for (int v : free) part_of[v] = -1;
+  for (auto& p : parts) std::sort(p.begin(), p.end());
+  return parts;
 }
 
 namespace {

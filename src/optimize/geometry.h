@@ -25,6 +25,10 @@ struct Workspace {
   std::vector<char> use58;          // hexes whose 58 tets enter the energy
   CpuStopwatch clock;               // the stage's budget (options.time_limit_seconds) is CPU time
   std::vector<char> pinned;         // held where they are for now (boundary recovery); empty: none
+  // Scratch per vertex / per hex (-1 / 0 between uses, sized on first use) so that one round
+  // costs in proportion to its free vertices, not to the mesh (issue 14: linear in hexes).
+  std::vector<int> vertex_slot, hex_slot;
+  std::vector<char> hex_mark;
   bool movable(int v) const {
     if (!pinned.empty() && pinned[v]) return false;
     return cls[v].kind == VertexKind::Interior || cls[v].kind == VertexKind::Surface ||
@@ -59,6 +63,14 @@ struct RoundBudget {
 UntangleReport optimize_round(Workspace& ws, const std::vector<int>& free,
                               const RoundBudget& budget);
 
+/// Splits the free vertices of one round into parts of at most `max_part` vertices solved one
+/// after the other (block Gauss-Seidel; each part sees the parts before it moved): connected
+/// components of the free set (vertices sharing a hex), a component larger than `max_part` cut
+/// into breadth-first balls grown from its seed hexes. One untangle() on the whole free set would
+/// factor a 3D sparse system whose cost grows like its size squared.
+std::vector<std::vector<int>> split_free_set(Workspace& ws, const std::vector<int>& free,
+                                             const std::vector<int>& seed_hexes, int max_part);
+
 /// Restores vertices of `cur` from `prev` until every hex in `hexes` (and every hex touching a
 /// restored vertex) has status >= floor[h]. Returns the number of restored vertices.
 int revert_closure(Workspace& ws, const HexMesh& prev, const std::vector<std::int8_t>& floor,
@@ -67,7 +79,8 @@ int revert_closure(Workspace& ws, const HexMesh& prev, const std::vector<std::in
 /// Projects every constrained vertex onto its patch or curve, flip-free: x(a) = snap((1-a) x_old
 /// + a x_new) for a = 1, 1/2, ..., 2^-10; the first a that keeps every incident hex that was
 /// corner-positive before corner-positive (exact) wins; otherwise x_old is kept.
-void snap_vertices(Workspace& ws, const std::vector<int>& verts, const HexMesh& before);
+/// `before[i]` is the position of verts[i] before the move.
+void snap_vertices(Workspace& ws, const std::vector<int>& verts, const std::vector<Vec3d>& before);
 
 /// Local pass raising the minimum scaled Jacobian: for the worst hexes, moves each of their
 /// vertices along the gradient of a soft minimum of the corner scaled Jacobians of its hexes,

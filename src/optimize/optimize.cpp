@@ -52,9 +52,9 @@ GeometryStats measure(const HexMesh& m, const HexTopology& topo, const SurfacePr
     g.hausdorff_upper = same_boundary->hausdorff_upper;
     g.hausdorff_relative = same_boundary->hausdorff_relative;
   } else if (o.hausdorff && !proj.boundary_tree().empty()) {
-    const auto hd = extract_detail::hausdorff_quads(boundary_quads(m, topo), proj.boundary_tree(),
-                                                    proj.boundary_triangles(), o.hausdorff_accuracy,
-                                                    o.hausdorff_floor * diag);
+    const auto hd = extract_detail::hausdorff_quads(
+        boundary_quads(m, topo), proj.boundary_tree(), proj.boundary_triangles(),
+        proj.boundary_stars(), o.hausdorff_accuracy, o.hausdorff_floor * diag);
     o.logger.verbose("optimize: Hausdorff " + std::to_string(hd.lower) +
                      " <= " + std::to_string(hd.upper) + " after " +
                      std::to_string(hd.evaluations) + " distance queries on " +
@@ -155,23 +155,47 @@ void untangle_rounds(Workspace& ws, int goal) {
                  free.end());
     int now = prev;
     std::string stop = "no free vertex";
+    bool untangled = true;
+    std::size_t n_parts = 0;
     if (!free.empty()) {
       const int refused = ws.report.snaps_refused, reverted = ws.report.reverted_vertices;
-      // Interior-only rounds are a cheap first try: a short budget.
-      const UntangleReport ur = optimize_round(
-          ws, free, with_boundary ? RoundBudget{false, 60, 10} : RoundBudget{false, 15, 5});
-      stop = ur.stop_reason + " (" + std::to_string(ur.forced_inverted) + " fixed inverted tets; " +
-             std::to_string(ws.report.snaps_refused - refused) + " snaps refused, " +
-             std::to_string(ws.report.reverted_vertices - reverted) + " vertices restored)";
+      int forced_inverted = 0;
+      stop.clear();
+      // Bounded parts solved in turn: the stage's cost stays linear in the hexes.
+      const auto parts = split_free_set(ws, free, bad, std::max(1, o.max_part_vertices));
+      n_parts = parts.size();
+      for (const auto& part : parts) {
+        if (ws.time_left() <= 0) {
+          untangled = false;
+          stop = "time limit";
+          break;
+        }
+        // Interior-only rounds are a cheap first try: a short budget.
+        const UntangleReport ur = optimize_round(
+            ws, part, with_boundary ? RoundBudget{false, 60, 10} : RoundBudget{false, 15, 5});
+        untangled = untangled && ur.untangled;
+        forced_inverted += ur.forced_inverted;
+        if (stop.empty() || !ur.untangled) stop = ur.stop_reason;
+      }
+      stop += " (" + std::to_string(forced_inverted) + " fixed inverted tets; " +
+              std::to_string(ws.report.snaps_refused - refused) + " snaps refused, " +
+              std::to_string(ws.report.reverted_vertices - reverted) + " vertices restored)";
       ++ws.report.rounds;
       now = count_bad();
     }
     o.logger.verbose("optimize: round " + std::to_string(round) + " (goal " + std::to_string(goal) +
                      ", " + std::to_string(rings) + " rings, " +
                      (with_boundary ? "boundary free, " : "boundary fixed, ") +
-                     std::to_string(free.size()) + " free vertices): " + std::to_string(prev) +
-                     " -> " + std::to_string(now) + " hexes below goal; untangler: " + stop);
-    if (now >= prev) {
+                     std::to_string(free.size()) + " free vertices in " + std::to_string(n_parts) +
+                     " parts): " + std::to_string(prev) + " -> " + std::to_string(now) +
+                     " hexes below goal; untangler: " + stop);
+    // With the boundary fixed, an untangler that could not untangle its problem (every interior
+    // vertex near the bad hexes free) points at the boundary: free it now rather than after
+    // rounds of slow partial progress (n12c requantized: 275 -> 102 -> 90 -> 77 -> 72 in 120 CPU
+    // s with the boundary fixed; the first boundary-free round fixes all).
+    if (!with_boundary && now > 0 && !untangled) {
+      with_boundary = true;
+    } else if (now >= prev) {
       if (!with_boundary) {
         with_boundary = true;
       } else {
@@ -286,7 +310,8 @@ class BoundaryRecovery {
     const double abs =
         std::max(o.hausdorff_floor * ws_.proj.reference().diagonal(), 0.02 * budget_);
     return std::max(s, extract_detail::hausdorff_quads({quad(m, q)}, ws_.proj.boundary_tree(),
-                                                       ws_.proj.boundary_triangles(), 0.05, abs)
+                                                       ws_.proj.boundary_triangles(),
+                                                       ws_.proj.boundary_stars(), 0.05, abs)
                            .lower);
   }
   double excess(int v) const {
@@ -510,6 +535,9 @@ Result<OptimizeResult> optimize_hex_mesh(const HexMesh& mesh, const SurfaceRefer
                std::move(status),
                std::vector<char>(mesh.n_hexes(), 0),
                CpuStopwatch(),
+               {},
+               {},
+               {},
                {}};
   const std::vector<std::int8_t> status0 = ws.status;
 

@@ -113,6 +113,10 @@ struct OptimizeOptions {
   /// Vertex rings around non-positive hexes that are freed for untangling (grown on stalls).
   int rings = 2;
   int max_rounds = 12;  // untangle -> snap rounds
+  /// Largest free set one untangle() call solves; larger ones are split into parts solved in
+  /// turn (block Gauss-Seidel). A 3D sparse Cholesky costs about its size squared, so bounded
+  /// parts keep the stage linear in hexes; meshes of N = 1000 are rarely split.
+  int max_part_vertices = 1000;
   /// Untangle hexes that pass the corner test but fail the exact certificate with their 58 tets.
   bool certify = true;
   /// Global smoothing of the foldover-free energy after untangling (mean quality); kept only if

@@ -68,6 +68,35 @@ TEST(Optimize, RandomInteriorPerturbationsAreUntangled) {
   EXPECT_EQ(untangled, tangled);
 }
 
+// Free sets larger than max_part_vertices are untangled part by part (block Gauss-Seidel, what
+// keeps the stage linear in hexes): with parts of at most 8 vertices every hex still ends
+// positive and every invariant holds.
+TEST(Optimize, SplitFreeSetsAreUntangledPartByPart) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.75, 0.75);
+  int untangled = 0, tangled = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const HexMesh grid = grid_mesh(5, 4, 4);
+    const SurfaceReference ref = surface_reference_of(grid);
+    HexMesh m = grid;
+    const auto bnd = test::boundary_vertices(grid);
+    std::vector<char> is_b(m.n_vertices(), 0);
+    for (int b : bnd) is_b[b] = 1;
+    for (int v = 0; v < m.n_vertices(); ++v)
+      if (!is_b[v]) m.vertices[v] += Vec3d{u(rng), u(rng), u(rng)};
+    if (count_positive(m) == m.n_hexes()) continue;
+    ++tangled;
+    OptimizeOptions o;
+    o.max_part_vertices = 8;
+    auto r = optimize_hex_mesh(m, ref, o);
+    ASSERT_TRUE(r.ok());
+    untangled += count_positive(r->mesh) == r->mesh.n_hexes();
+    expect_invariants(m, *r, ref);
+  }
+  EXPECT_GT(tangled, 0);
+  EXPECT_EQ(untangled, tangled);
+}
+
 TEST(Optimize, BoundaryVerticesSlideOnTheSurface) {
   // Move boundary vertices within their box face (and feature vertices along their box edge):
   // the surface is unchanged, hexes near the boundary fold.
