@@ -113,6 +113,10 @@ struct OptimizeOptions {
   /// Vertex rings around non-positive hexes that are freed for untangling (grown on stalls).
   int rings = 2;
   int max_rounds = 12;  // untangle -> snap rounds
+  /// Largest free set one untangle() call solves; larger ones are split into parts solved in
+  /// turn (block Gauss-Seidel). A 3D sparse Cholesky costs about its size squared, so bounded
+  /// parts keep the stage linear in hexes; meshes of N = 1000 are rarely split.
+  int max_part_vertices = 1000;
   /// Untangle hexes that pass the corner test but fail the exact certificate with their 58 tets.
   bool certify = true;
   /// Global smoothing of the foldover-free energy after untangling (mean quality); kept only if
@@ -136,6 +140,10 @@ struct OptimizeOptions {
   bool hausdorff = true;
   /// Snap/verification tolerance for boundary vertices, relative to the bbox diagonal.
   double surface_tolerance = 1e-9;
+  /// Budget of the whole stage in process CPU seconds (CpuStopwatch: all threads; the result
+  /// does not depend on how loaded the machine is). Each untangle() call gets what is left, at
+  /// most 60 CPU s and at least 1. Phases check it between their steps, so the stage may
+  /// overrun it by one step.
   double time_limit_seconds = 120;
   Logger logger;
 };
@@ -182,7 +190,8 @@ struct OptimizeReport {
   bool volume_error_grew = false;
   std::vector<UnfixedHex> unfixed;
   std::vector<std::pair<std::string, double>> seconds;  // per phase
-  double total_seconds = 0;
+  double total_seconds = 0;                             // wall clock
+  double total_cpu_seconds = 0;  // process CPU time (what time_limit_seconds limits)
   std::string stop_reason;
 };
 
