@@ -11,7 +11,7 @@
 //
 //   bench_sanitize [--reps N] [--quick] [--data DIR] [--walls]
 //   bench_sanitize --pipeline [--levels 1e-9,1e-8,1e-7,1e-6] [--hexes 1000] [--limit 300]
-//                  [--filter SUBSTR]
+//                  [--filter SUBSTR] [--log 1|2]
 //   bench_sanitize --generated [--levels ..] [--hexes 200] [--limit 300]
 //   bench_sanitize --refined [--filter SUBSTR] [--levels ..]
 //
@@ -81,6 +81,7 @@ struct Options {
   bool walls = false;
   bool pipeline = false;
   bool generated = false, refined = false, diagnose = false;
+  int log = 0;  // --log N: the child's stage log on stderr (1 info, 2 verbose), CPU-stamped
   std::vector<double> levels = {1e-9, 1e-8, 1e-7, 1e-6};
   double hexes = 1000, limit = 300;
   std::string filter;
@@ -281,7 +282,7 @@ double children_cpu() {
 // hung child (on a loaded machine wall time is 5-15x CPU time; the CPU limit is the verdict).
 constexpr double kWallFactor = 20;
 
-PipelineRun run_noisy(const ParamMesh& exact, double noise, double hexes, double limit) {
+PipelineRun run_noisy(const ParamMesh& exact, double noise, double hexes, double limit, int log) {
   PipelineRun out;
   // A float-born map as a solver hands it over: positive tets (the noise of a tet it flips is
   // drawn again; a flipped chart is invalid input, never repaired, and says nothing about us).
@@ -298,6 +299,16 @@ PipelineRun run_noisy(const ParamMesh& exact, double noise, double hexes, double
     setrlimit(RLIMIT_CPU, &cpu);
     PipelineOptions po;
     po.target_hexes = hexes;
+    if (log > 0) {
+      // Each stage line stamped with the child's CPU seconds: which stage spends the limit.
+      po.logger = Logger(
+          [](LogLevel, const std::string& m) {
+            timespec ts;
+            clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+            std::fprintf(stderr, "[cpu %8.2f] %s\n", ts.tv_sec + 1e-9 * ts.tv_nsec, m.c_str());
+          },
+          log > 1 ? LogLevel::Verbose : LogLevel::Info);
+    }
     std::string line;
     auto r = run_pipeline(std::move(noisy), po);
     char buf[512];
@@ -444,7 +455,7 @@ void bench_pipeline(const Options& o, const std::vector<NamedMap>& maps) {
     std::printf("%-36s %7s %7s %6s %9s %6s %6s %6s %7s %7s  %s\n", "file", "tets", "traced", "x",
                 "ratio", "hexes", "minSJ", "redraw", "wall s", "cpu s", "result");
     for (const NamedMap& nm : maps) {
-      const PipelineRun r = run_noisy(nm.exact, o.levels[i], o.hexes, o.limit);
+      const PipelineRun r = run_noisy(nm.exact, o.levels[i], o.hexes, o.limit, o.log);
       runs[i].push_back(r);
       std::printf("%-36s %7d %7d %6.2f %9.2e %6lld %6.3f %6d %7.2f %7.2f  %s%s%.100s\n",
                   nm.name.c_str(), nm.exact.mesh.n_tets(), r.tets,
@@ -607,6 +618,8 @@ int main(int argc, char** argv) {
       hexes_given = true;
     } else if (!std::strcmp(argv[i], "--limit") && i + 1 < argc) {
       o.limit = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--log") && i + 1 < argc) {
+      o.log = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) {
       o.filter = argv[++i];
     } else {
