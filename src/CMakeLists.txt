@@ -16,7 +16,8 @@ hexquant_add_stage(mc SOURCES mc/build.cpp mc/build_blocks.cpp mc/build_arcs.cpp
   mc/build_incidence.cpp mc/build_critical.cpp mc/queries.cpp mc/validate.cpp mc/validate_graph.cpp
   mc/vtk.cpp DEPS hexquant::param)
 hexquant_add_stage(seamless SOURCES seamless/check.cpp seamless/snap.cpp seamless/edges.cpp
-  seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp seamless/structure.cpp DEPS hexquant::param)
+  seamless/system.cpp seamless/solve.cpp seamless/sanitize.cpp seamless/structure.cpp
+  seamless/repair.cpp DEPS hexquant::param)
 hexquant_add_stage(untangle
   SOURCES untangle/untangle.cpp untangle/energy.cpp untangle/assembly.cpp untangle/spd_solver.cpp
   DEPS hexquant::core Eigen3::Eigen hexquant_cholmod TBB::tbb)

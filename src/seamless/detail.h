@@ -208,10 +208,35 @@ struct SystemSolution {
   int equations = 0, unknowns = 0, rank = 0;
   StructureStats structure;
   StructureRows structure_rows;  // the rows of the structure, for releasing ties after a flip
+  /// The freedom left by the equations, for repair_orientation: per tet corner its sector; per
+  /// sector coordinate (3 s + c) the forest root it follows with `free_sign` (node =
+  /// free_sign * root + constants) when that root is in no row of the node system and every node
+  /// of its tree is a copy of the same vertex, else -1. Shifting such a root moves that vertex
+  /// (all its copies consistently) and keeps every equation exact.
+  std::vector<int> sector, free_root;
+  std::vector<std::int8_t> free_sign;
+  int grid_exponent = 0;  // of the dyadic grid of the free values (SystemOptions::double_grid)
+  bool double_grid = false;
 };
 SystemSolution solve_system(const ParamMesh& pm, const Working& w,
                             const std::vector<EdgeAlignment>& edge_constraints,
                             const SystemOptions& o);
+
+/// What repair_orientation did.
+struct OrientationRepair {
+  int bad_before = 0, bad_after = 0;  // flipped + degenerate tets
+  int moved_vertices = 0;
+  double max_move = 0;  // largest shift of a free coordinate (parametric units)
+};
+/// Moves vertices of flipped or degenerate tets of `value` (corner values of `s`) within the
+/// freedom the equations leave (SystemSolution::free_root), each to a point of its star's kernel
+/// found by a small linear program in doubles (the largest ball inside the kernel, within the
+/// local edge length), then back along the segment to the first point where every star tet has
+/// at least min(noise, radius / 2) of height: a move of the order of the noise, never one that
+/// flips a tet of the star (each move is accepted only if its whole star is exactly positive).
+/// Equations stay exact: a free root moves every copy of its vertex consistently.
+OrientationRepair repair_orientation(const TetMesh& m, const SystemSolution& s, double noise,
+                                     std::vector<Vec3Q>& value);
 
 /// Branch edges (singular, feature, non-manifold sheet crossings) and their chains.
 void count_branches(const ParamMesh& pm, const SystemSolution& s, const EdgeStructure& es,

@@ -175,6 +175,23 @@ Result<SanitizeResult> run(const ParamMesh& pm, const SeamlessCheck& input_check
     for (std::size_t i = 0; i < out.chart.size(); ++i) out.chart_d[i] = to_double(out.chart[i]);
     ParamAnalysis pa = analyze(out);
     SeamlessCheck c = check_truly_seamless(out, pa, o.align_walls);
+    if (!c.inverted_tets.empty() || !c.degenerate_tets.empty()) {
+      // Slivers thinner than the noise flip under the mean of their vertices' copies: move those
+      // vertices within the freedom the equations leave (repair.cpp), then check again.
+      const OrientationRepair fix = repair_orientation(pm.mesh, sol, w.noise, out.chart);
+      log.info("sanitize: " + std::to_string(fix.bad_before) +
+               " flipped or degenerate tets after the solve; moved " +
+               std::to_string(fix.moved_vertices) +
+               " vertices within their free coordinates (max " + sci(fix.max_move) + "), " +
+               std::to_string(fix.bad_after) + " left");
+      if (fix.moved_vertices > 0) {
+        rep.repaired_vertices += fix.moved_vertices;
+        rep.repaired_tets += fix.bad_before - fix.bad_after;
+        for (std::size_t i = 0; i < out.chart.size(); ++i) out.chart_d[i] = to_double(out.chart[i]);
+        pa = analyze(out);
+        c = check_truly_seamless(out, pa, o.align_walls);
+      }
+    }
     const bool structure_used =
         so.structure_tolerance > 0 && sol.structure.vertex_rows + sol.structure.merge_rows > 0;
     if (!c.ok() && structure_used && structure_rounds < kStructureRounds) {

@@ -169,7 +169,11 @@ struct SanitizeReport {
   int unknowns = 0;      ///< unknowns of the node system
   int rank = 0;          ///< rank of the node system (free variables = unknowns - rank)
   int extra_edge_constraints = 0;  ///< edges aligned in a second round (see sanitize.cpp)
-  bool double_exact = false;       ///< every sanitized value is exactly a double
+  /// Tets that the solve flipped (slivers thinner than the noise) made positive again by moving
+  /// repaired_vertices within the coordinates no equation fixes (repair.cpp); the result is
+  /// checked like every other.
+  int repaired_tets = 0, repaired_vertices = 0;
+  bool double_exact = false;  ///< every sanitized value is exactly a double
   StructureReport structure;
   double seconds = 0;          ///< of the whole call (check included)
   SeamlessCheck verification;  ///< exact re-verification of the result (ok() on success)
@@ -187,7 +191,8 @@ struct SanitizeResult {
 ///    ErrorCode::InvalidInput, CLI exit 3, as in every stage; all others SanitizeFailed, exit 4);
 ///  - "input is not nearly seamless: rotation snapping at face F is ambiguous/too far ..."
 ///    (also for boundary/feature faces and feature edges that are not nearly aligned);
-///  - "sanitized map has N flipped/degenerate tets: ..." (snapping moved a vertex of a sliver);
+///  - "sanitized map has N flipped/degenerate tets: ..." (snapping moved a vertex of a sliver and
+///    no move within the coordinates the equations leave free makes its star positive);
 ///  - "sanitized map fails the exact check: ..." (e.g. a singular edge whose holonomy is not a
 ///    rotation about a coordinate axis).
 /// A sheet can never lack anchors here: sheet translations and plane values are unknowns of the

@@ -514,6 +514,29 @@ SystemSolution solve_system(const ParamMesh& pm, const Working& w,
 
   sol.structure_rows = std::move(structure);
 
+  // --- The freedom left: roots in no row whose trees hold copies of one vertex only.
+  {
+    std::vector<int> owner(3 * ns, -1);  // per root: its vertex, -2 if the tree holds several
+    auto root_of = [&](int node) { return expr[node].root >= 0 ? expr[node].root : node; };
+    for (int node = 0; node < 3 * ns; ++node) {
+      const int r = root_of(node);
+      if (r >= 3 * ns) continue;
+      const int v = sector_vertex[node / 3];
+      owner[r] = owner[r] == -1 || owner[r] == v ? v : -2;
+    }
+    sol.free_root.assign(3 * ns, -1);
+    sol.free_sign.assign(3 * ns, 1);
+    for (int node = 0; node < 3 * ns; ++node) {
+      const int r = root_of(node);
+      if (r >= 3 * ns || owner[r] < 0 || root_var.count(r)) continue;
+      sol.free_root[node] = r;
+      sol.free_sign[node] = static_cast<std::int8_t>(expr[node].root >= 0 ? expr[node].sign : 1);
+    }
+    sol.sector = sector;
+    sol.grid_exponent = grid_exponent;
+    sol.double_grid = o.double_grid;
+  }
+
   // --- Counts for the report.
   std::vector<int> sectors_at(m.n_vertices(), 0);
   for (int s = 0; s < ns; ++s) {

@@ -323,11 +323,21 @@ TEST(SanitizeFailure, FlippedInputTetsAreListed) {
   EXPECT_EQ(r.error().offending, std::vector<int>{3});
 }
 
-TEST(SanitizeFailure, SanitizedSliverFlips) {
+// True iff every tet of `pm` is positive (exact orient3d).
+bool all_positive(const ParamMesh& pm) {
+  for (int t = 0; t < pm.mesh.n_tets(); ++t)
+    if (orient3d(pm.param(t, 0), pm.param(t, 1), pm.param(t, 2), pm.param(t, 3)) != Sign::Positive)
+      return false;
+  return true;
+}
+
+TEST(Sanitize, SliverUnderTheSnappedPlaneIsRepaired) {
   // 2x2x2 box whose center vertex sits at height 1e-9 over the bottom face: the tets between it
   // and the bottom are slivers. The bottom face is wavy at the 1e-9 level (valid input: the
   // sliver apexes lie above their own triangles), but its snapped plane, the mean height
-  // 2.1e-9, passes above the center vertex.
+  // 2.1e-9, passes above the center vertex: the solve flips the 8 slivers (femur_polycube_out
+  // at 1e-7 in small). The center's coordinates are free (no equation fixes them), so the
+  // repair lifts it over the plane, by about the noise.
   ParamMesh pm = test::box_grid(2, 2, 2);
   for (int t = 0; t < pm.mesh.n_tets(); ++t) {
     for (int i = 0; i < 4; ++i) {
@@ -342,18 +352,77 @@ TEST(SanitizeFailure, SanitizedSliverFlips) {
   const ParamAnalysis pa = analyze(pm);
   ASSERT_EQ(pa.inverted_tets + pa.degenerate_tets, 0);
   auto r = sanitize(pm);
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, ErrorCode::SanitizeFailed);
-  EXPECT_NE(r.error().message.find("sanitized map has 8 flipped and 0 degenerate tets"),
-            std::string::npos)
-      << r.error().message;
-  ASSERT_EQ(r.error().offending.size(), 8u);
-  for (int t : r.error().offending) {
-    int bottom = 0;
-    for (int i = 0; i < 4; ++i)
-      bottom += pm.chart_d[4 * t + i][2] < 0.5 && pm.chart_d[4 * t + i] != Vec3d{1, 1, 1e-9};
-    EXPECT_EQ(bottom, 3) << "tet " << t << " is a sliver over the bottom face";
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->report.repaired_tets, 8);
+  EXPECT_EQ(r->report.repaired_vertices, 1);
+  EXPECT_TRUE(check_truly_seamless(r->mesh, analyze(r->mesh)).ok());
+  EXPECT_TRUE(all_positive(r->mesh));
+  // Within the noise: every value moved by at most a few times the 8e-9 of the input's waves.
+  EXPECT_LE(r->report.max_displacement, 5e-8);
+  // The bottom is one plane below the center vertex, the center's x and y are kept.
+  for (int t = 0; t < r->mesh.mesh.n_tets(); ++t) {
+    for (int i = 0; i < 4; ++i) {
+      const Vec3d x = r->mesh.param_d(t, i), x0 = pm.param_d(t, i);
+      if (x0[0] == 1 && x0[1] == 1 && x0[2] == 1e-9) {
+        EXPECT_EQ(x[0], 1.0);
+        EXPECT_EQ(x[1], 1.0);
+      }
+    }
   }
+}
+
+TEST(Sanitize, SliverFlippedByTheMeanOfItsCopiesIsRepaired) {
+  // The pattern of a float-born sliver thinner than the noise: the center vertex of a 2x2x2 box
+  // lies at 2^-23 (1.2e-7) from the side x = 2, so the tets between it and that side are slivers.
+  // Each sliver's own copy of the center is at that height (the sliver is positive), the copies
+  // in the other tets 3 x 2^-23 beyond the side (those tets are fat and stay positive). Every tet
+  // of the input is positive, but the mean of the copies lies beyond the side: the slivers flip.
+  ParamMesh pm = test::box_grid(2, 2, 2);
+  const double h = std::ldexp(1.0, -23);
+  const TetMesh& m = pm.mesh;
+  int center = -1;
+  for (int t = 0; t < m.n_tets() && center < 0; ++t)
+    for (int i = 0; i < 4; ++i)
+      if (pm.param_d(t, i) == Vec3d{1, 1, 1}) center = m.tet(t)[i];
+  ASSERT_GE(center, 0);
+  // Exact map: the center at (2 - h, 1, 1) in every copy.
+  for (int t : m.vertex_tets(center)) {
+    const int c = 4 * t + m.local_vertex(t, center);
+    pm.chart_d[c] = {2 - h, 1, 1};
+  }
+  int slivers = 0;
+  for (int t : m.vertex_tets(center)) {
+    const int c = 4 * t + m.local_vertex(t, center);
+    bool sliver = true;  // the face opposite the center lies on x = 2
+    for (int i = 0; i < 4; ++i)
+      if (4 * t + i != c) sliver = sliver && pm.chart_d[4 * t + i][0] == 2;
+    slivers += sliver;
+    if (!sliver) pm.chart_d[c][0] = 2 + 3 * h;
+  }
+  ASSERT_GT(slivers, 0);
+  for (std::size_t i = 0; i < pm.chart.size(); ++i)
+    pm.chart[i] = {from_double(pm.chart_d[i][0]), from_double(pm.chart_d[i][1]),
+                   from_double(pm.chart_d[i][2])};
+  pm.rational_tokens = false;
+  ASSERT_TRUE(all_positive(pm));
+  // The mean of the copies of the center is beyond the side.
+  double mean = 0;
+  for (int t : m.vertex_tets(center)) mean += pm.param_of(t, center)[0].get_d();
+  mean /= static_cast<double>(m.vertex_tets(center).size());
+  ASSERT_GT(mean, 2.0);
+  auto r = sanitize(pm);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->report.repaired_tets, slivers);
+  EXPECT_EQ(r->report.repaired_vertices, 1);
+  EXPECT_TRUE(check_truly_seamless(r->mesh, analyze(r->mesh)).ok());
+  EXPECT_TRUE(all_positive(r->mesh));
+  // The center is one point inside the box, within a few noise amplitudes of its copies.
+  for (int t : m.vertex_tets(center)) {
+    const Vec3d x = r->mesh.param_d(t, m.local_vertex(t, center));
+    EXPECT_LT(x[0], 2.0);
+    EXPECT_GT(x[0], 2 - 10 * h);
+  }
+  EXPECT_LE(r->report.max_displacement, 10 * h);
 }
 
 TEST(SanitizeFailure, UnalignedBoundaryIsNotNearlySeamless) {
