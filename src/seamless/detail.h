@@ -56,8 +56,10 @@ std::vector<SnapIssue> snap_faces(const ParamMesh& pm, Working& w, const Sanitiz
 
 /// Interior faces that two or more rotations fit nearly equally (needles) take the candidate
 /// under which the most of their interior edges have identity holonomy (with the rotations of the
-/// other faces, decided first), repeatedly; a tie leaves the face undecided. `candidates` lists
-/// each face's rotations within the snapping tolerance, best first. Returns the undecided faces.
+/// other faces, decided first), repeatedly; what remains by the chart consistency of the two
+/// rings of tets around the face (edges.cpp); a face nothing decides stays undecided. `candidates`
+/// lists each face's rotations within the snapping tolerance, best first. Returns the undecided
+/// faces.
 std::vector<SnapIssue> resolve_rotations(const ParamMesh& pm, Working& w,
                                          const std::vector<SnapIssue>& pending,
                                          const std::vector<std::vector<int>>& candidates);

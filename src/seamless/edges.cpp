@@ -85,6 +85,107 @@ bool across_sheet_edge(const ParamMesh& pm, const Working& w, const SanitizeOpti
   return true;
 }
 
+// Frames of the tets of `ball` reachable from tet `base` across decided faces (frame[t]: the
+// rotation from the chart of base into the chart of t; -1 unreached; tets outside the ball -2).
+// False if the decided faces of the ball are inconsistent (a cycle of them does not close:
+// holonomy inside the ball, i.e. a singular edge, so transports depend on the way round).
+bool ball_frames(const TetMesh& m, const Working& w, const std::vector<char>& decided,
+                 const std::vector<int>& ball, int base, std::vector<int>& frame) {
+  for (int t : ball) frame[t] = -1;
+  std::vector<int> queue{base};
+  frame[base] = Rotation::identity().index();
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const int t = queue[q];
+    const Rotation ft = Rotation::from_index(frame[t]);
+    for (int i = 0; i < 4; ++i) {
+      const int h = m.tet_halfface(t, i);
+      const int g = h >> 1, n = m.halfface_tet(h ^ 1);
+      if (n < 0 || !decided[g] || frame[n] == -2) continue;
+      const int fn = (halfface_rotation(w, h) * ft).index();
+      if (frame[n] < 0) {
+        frame[n] = fn;
+        queue.push_back(n);
+      } else if (frame[n] != fn) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// The charts g of tet t (in the frames of the ball) under which every interior face of t towards
+// a tet of known frame gets a rotation that is one of its candidates (pending faces) or its
+// decided rotation. Writes the first such g in `first`; returns their number. `same_axes`: all
+// of them carry the alignment axes of t's boundary faces onto the same axes of the ball (they
+// differ by rotations about the boundary normals only).
+int enclosed_charts(const TetMesh& m, const Working& w, const std::vector<char>& decided,
+                    const std::vector<int>& frame, const std::vector<int>& pending_index,
+                    const std::vector<std::vector<int>>& candidates, int t, int& first,
+                    bool& same_axes) {
+  int count = 0;
+  first = -1;
+  same_axes = true;
+  std::array<int, 4> first_axes{};
+  for (int gi = 0; gi < Rotation::kCount; ++gi) {
+    const Rotation g = Rotation::from_index(gi);
+    bool fits = true;
+    for (int i = 0; i < 4 && fits; ++i) {
+      const int h = m.tet_halfface(t, i);
+      const int f = h >> 1, n = m.halfface_tet(h ^ 1);
+      if (n < 0 || frame[n] < 0) continue;
+      // Chart of n -> chart of t is g F_n^-1; the face stores tet(2f) -> tet(2f + 1).
+      const Rotation nt = g * Rotation::from_index(frame[n]).inverse();
+      const int stored = ((h & 1) ? nt : nt.inverse()).index();
+      if (decided[f]) {
+        fits = stored == w.rotation[f];
+      } else {
+        const auto& c = candidates[pending_index[f]];
+        fits = std::find(c.begin(), c.end(), stored) != c.end();
+      }
+    }
+    if (!fits) continue;
+    // The axis of each boundary face of t, carried into the frames of the ball.
+    std::array<int, 4> axes{-1, -1, -1, -1};
+    for (int i = 0; i < 4; ++i) {
+      const int f = m.tet_face(t, i);
+      if (!m.is_boundary_face(f) || w.axis[f] < 0) continue;
+      int sign;
+      axes[i] = g.inverse().image_of_axis(w.axis[f], sign);
+    }
+    if (count++ == 0) {
+      first = gi;
+      first_axes = axes;
+    } else if (axes != first_axes) {
+      same_axes = false;
+    }
+  }
+  return count;
+}
+
+// The tets around f's vertices (one ring).
+std::vector<int> one_ring(const TetMesh& m, int f, std::vector<char>& mark) {
+  std::vector<int> ball;
+  for (int v : m.face_vertices(f))
+    for (int t : m.vertex_tets(v))
+      if (!mark[t]) mark[t] = 1, ball.push_back(t);
+  for (int t : ball) mark[t] = 0;
+  return ball;
+}
+
+// The tets around the vertices of the tets around f's vertices (two rings).
+std::vector<int> two_ring(const TetMesh& m, int f, std::vector<char>& mark) {
+  std::vector<int> ball, verts;
+  for (int v : m.face_vertices(f))
+    for (int t : m.vertex_tets(v))
+      for (int u : m.tet(t))
+        if (std::find(verts.begin(), verts.end(), u) == verts.end()) verts.push_back(u);
+  for (int u : verts)
+    for (int t : m.vertex_tets(u))
+      if (!mark[t]) mark[t] = 1, ball.push_back(t);
+  for (int t : ball) mark[t] = 0;
+  return ball;
+}
+
 }  // namespace
 
 std::vector<SnapIssue> resolve_rotations(const ParamMesh& pm, Working& w,
@@ -137,6 +238,58 @@ std::vector<SnapIssue> resolve_rotations(const ParamMesh& pm, Working& w,
         decided[f] = 1;
         progress = true;
       }
+    }
+  }
+  // Clusters of needle faces (noise larger than the faces: the other faces around their edges
+  // are undecided too) are decided by the chart consistency around their vertices: a face takes
+  // the rotation that the decided faces transport around each of its vertices whose star has no
+  // holonomy (star_transport), when every such vertex gives the same candidate; otherwise it
+  // stays undecided and is reported.
+  std::vector<int> frame(m.n_tets(), -2), pending_index(m.n_faces(), -1);
+  std::vector<char> mark(m.n_tets(), 0);
+  for (std::size_t i = 0; i < pending.size(); ++i)
+    pending_index[pending[i].element] = static_cast<int>(i);
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      const int f = pending[i].element;
+      if (decided[f]) continue;
+      std::vector<int> ball = two_ring(m, f, mark);
+      // From the side of f that reaches more of the ball; the other side either is reached (the
+      // transport decides f) or is enclosed by undecided faces: then its chart is the unique one
+      // that fits all its faces towards reached tets, or, if it has no boundary face (its chart
+      // is then only a gauge: every choice describes the same map), the first that fits.
+      int decided_as = -1;
+      for (int side = 0; side < 2 && decided_as < 0; ++side) {
+        const int base = m.halfface_tet(2 * f + side), other = m.halfface_tet(2 * f + 1 - side);
+        if (!ball_frames(m, w, decided, ball, base, frame)) {
+          // Holonomy in the two rings: the stars of f's vertices alone.
+          for (int t : ball) frame[t] = -2;
+          ball = one_ring(m, f, mark);
+          if (!ball_frames(m, w, decided, ball, base, frame)) break;
+        }
+        if (frame[other] >= 0) {
+          const Rotation r = Rotation::from_index(frame[other]);  // base -> other
+          const int stored = (side == 0 ? r : r.inverse()).index();
+          const auto& c = candidates[i];
+          if (std::find(c.begin(), c.end(), stored) != c.end()) decided_as = stored;
+          break;
+        }
+        int g = -1;
+        bool same_axes = true;
+        const int fits =
+            enclosed_charts(m, w, decided, frame, pending_index, candidates, other, g, same_axes);
+        if (fits >= 1 && same_axes) {
+          frame[other] = g;
+          const Rotation r = Rotation::from_index(g);
+          decided_as = (side == 0 ? r : r.inverse()).index();
+        }
+      }
+      for (int t : ball) frame[t] = -2;
+      if (decided_as < 0) continue;
+      w.rotation[f] = static_cast<std::int8_t>(decided_as);
+      decided[f] = 1;
+      progress = true;
     }
   }
   std::vector<SnapIssue> unresolved;

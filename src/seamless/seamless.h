@@ -96,7 +96,11 @@ struct SanitizeOptions {
   /// Exception for needle faces (within tolerance but below the margin: two candidates fit
   /// nearly equally): an interior face takes the candidate rotation under which most of its
   /// interior edges close with identity holonomy, a boundary face the axis of a decided
-  /// neighbour on the same plane; only faces that no neighbour decides fail.
+  /// neighbour on the same plane. Clusters of such faces (noise as large as the faces) take the
+  /// rotation the decided faces transport around them (two rings of tets, used only if their
+  /// cycles close), and a tet enclosed by undecided faces the chart of its neighbours when every
+  /// fitting chart keeps its boundary axes (then the choice is a gauge); only faces that none of
+  /// these decides fail.
   double snap_tolerance = 0.05;
   double snap_margin = 10.0;
   /// Absolute floor of the snapping and identity tolerances, relative to the diagonal of the

@@ -5,6 +5,7 @@
 // nearly seamless give the named failure.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -423,6 +424,72 @@ TEST(Sanitize, SliverFlippedByTheMeanOfItsCopiesIsRepaired) {
     EXPECT_GT(x[0], 2 - 10 * h);
   }
   EXPECT_LE(r->report.max_displacement, 10 * h);
+}
+
+TEST(Sanitize, TinyTetUnderTheNoiseTakesTheChartOfItsNeighbours) {
+  // An interior tet of a 3x3x3 box shrunk to 1e-5 of its size (every chart the identity), then
+  // noise of 5e-6 (1e-6 of the bbox): the noise is as large as the tet, so each of its faces fits
+  // many of the 24 rotations nearly equally, and every other face around its edges is one of its
+  // own faces too (femur_shell1 and femur_polycube_out at 1e-6 in small): no edge holonomy
+  // decides them. The tet is enclosed by undecided faces: its chart is a gauge, decided by the
+  // charts of its neighbours, and the map keeps the identity there.
+  const ParamMesh grid = test::box_grid(3, 3, 3);
+  const TetMesh& m = grid.mesh;
+  int tiny = -1;
+  for (int t = 0; t < m.n_tets() && tiny < 0; ++t) {
+    bool deep = true;
+    for (int v : m.tet(t)) deep = deep && !m.is_boundary_vertex(v);
+    if (deep) tiny = t;
+  }
+  ASSERT_GE(tiny, 0) << "a tet with interior vertices only";
+  Vec3d c{0, 0, 0};
+  for (int i = 0; i < 4; ++i) c += 0.25 * grid.param_d(tiny, i);
+  const double s = 1e-5;
+  ParamMesh exact = grid;
+  for (int t = 0; t < m.n_tets(); ++t)
+    for (int i = 0; i < 4; ++i) {
+      const int v = m.tet(t)[i];
+      if (std::find(m.tet(tiny).begin(), m.tet(tiny).end(), v) == m.tet(tiny).end()) continue;
+      const Vec3d x = c + s * (grid.param_d(t, i) - c);
+      exact.chart_d[4 * t + i] = x;
+      exact.chart[4 * t + i] = {from_double(x[0]), from_double(x[1]), from_double(x[2])};
+    }
+  ASSERT_TRUE(all_positive(exact));
+  const ParamMesh noisy = test::perturb_positive(exact, 1e-6, 21);
+  ASSERT_TRUE(all_positive(noisy));
+  // The construction: each face of the tiny tet is ambiguous by the snapping criterion (second
+  // best residual < snap_margin x best).
+  const SanitizeOptions o;
+  for (int i = 0; i < 4; ++i) {
+    const int f = m.tet_face(tiny, i);
+    const auto& fv = m.face_vertices(f);
+    const int ta = m.halfface_tet(2 * f), tb = m.halfface_tet(2 * f + 1);
+    std::vector<double> res;
+    for (int r = 0; r < Rotation::kCount; ++r) {
+      const Rotation rot = Rotation::from_index(r);
+      double sq = 0;
+      for (int j = 0; j < 3; ++j) {
+        const int a = fv[j], b = fv[(j + 1) % 3];
+        const Vec3d d =
+            rot.apply(noisy.param_d(ta, m.local_vertex(ta, b)) -
+                      noisy.param_d(ta, m.local_vertex(ta, a))) -
+            (noisy.param_d(tb, m.local_vertex(tb, b)) - noisy.param_d(tb, m.local_vertex(tb, a)));
+        sq += dot(d, d);
+      }
+      res.push_back(std::sqrt(sq));
+    }
+    std::sort(res.begin(), res.end());
+    EXPECT_LT(res[1], o.snap_margin * res[0]) << "face " << f << " is ambiguous";
+  }
+  auto r = sanitize(noisy);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const ParamAnalysis pa = analyze(r->mesh);
+  EXPECT_TRUE(check_truly_seamless(r->mesh, pa).ok());
+  EXPECT_TRUE(all_positive(r->mesh));
+  // The same map as the exact one: no cut face, no singularity.
+  EXPECT_EQ(pa.non_identity_transitions(), 0);
+  EXPECT_EQ(test::singular_valences(pa), test::singular_valences(analyze(exact)));
+  EXPECT_LE(r->report.max_displacement, 1e-4);
 }
 
 TEST(SanitizeFailure, UnalignedBoundaryIsNotNearlySeamless) {
