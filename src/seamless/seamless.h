@@ -96,7 +96,11 @@ struct SanitizeOptions {
   /// Exception for needle faces (within tolerance but below the margin: two candidates fit
   /// nearly equally): an interior face takes the candidate rotation under which most of its
   /// interior edges close with identity holonomy, a boundary face the axis of a decided
-  /// neighbour on the same plane; only faces that no neighbour decides fail.
+  /// neighbour on the same plane. Clusters of such faces (noise as large as the faces) take the
+  /// rotation the decided faces transport around them (two rings of tets, used only if their
+  /// cycles close), and a tet enclosed by undecided faces the chart of its neighbours when every
+  /// fitting chart keeps its boundary axes (then the choice is a gauge); only faces that none of
+  /// these decides fail.
   double snap_tolerance = 0.05;
   double snap_margin = 10.0;
   /// Absolute floor of the snapping and identity tolerances, relative to the diagonal of the
@@ -169,7 +173,11 @@ struct SanitizeReport {
   int unknowns = 0;      ///< unknowns of the node system
   int rank = 0;          ///< rank of the node system (free variables = unknowns - rank)
   int extra_edge_constraints = 0;  ///< edges aligned in a second round (see sanitize.cpp)
-  bool double_exact = false;       ///< every sanitized value is exactly a double
+  /// Tets that the solve flipped (slivers thinner than the noise) made positive again by moving
+  /// repaired_vertices within the coordinates no equation fixes (repair.cpp); the result is
+  /// checked like every other.
+  int repaired_tets = 0, repaired_vertices = 0;
+  bool double_exact = false;  ///< every sanitized value is exactly a double
   StructureReport structure;
   double seconds = 0;          ///< of the whole call (check included)
   SeamlessCheck verification;  ///< exact re-verification of the result (ok() on success)
@@ -187,7 +195,8 @@ struct SanitizeResult {
 ///    ErrorCode::InvalidInput, CLI exit 3, as in every stage; all others SanitizeFailed, exit 4);
 ///  - "input is not nearly seamless: rotation snapping at face F is ambiguous/too far ..."
 ///    (also for boundary/feature faces and feature edges that are not nearly aligned);
-///  - "sanitized map has N flipped/degenerate tets: ..." (snapping moved a vertex of a sliver);
+///  - "sanitized map has N flipped/degenerate tets: ..." (snapping moved a vertex of a sliver and
+///    no move within the coordinates the equations leave free makes its star positive);
 ///  - "sanitized map fails the exact check: ..." (e.g. a singular edge whose holonomy is not a
 ///    rotation about a coordinate axis).
 /// A sheet can never lack anchors here: sheet translations and plane values are unknowns of the
