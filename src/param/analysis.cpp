@@ -116,10 +116,18 @@ namespace {
 // the end wing is the start wing turned by that angle (see the cases in classify_edge).
 
 struct Wing {
-  const Vec3Q* x;  // third vertex
-  const Vec3Q* a;  // edge origin
-  Rotation r;      // into the first tet's chart
+  const Vec3Q* x;   // third vertex
+  const Vec3Q* a;   // edge origin
+  const Vec3d* xd;  // their double conversions (mpq_get_d of *x, *a: the filter's inputs)
+  const Vec3d* ad;
+  Rotation r;  // into the first tet's chart
 };
+
+// -1, 0, 1 as x < y, x == y, x > y (mpq_cmp only promises the sign of its result).
+int cmp_sign(const Rational& x, const Rational& y) {
+  const int s = cmp(x, y);
+  return (s > 0) - (s < 0);
+}
 
 // Sign of component c of r(x - a).
 int wing_sign(const Wing& w, int c) {
@@ -129,11 +137,13 @@ int wing_sign(const Wing& w, int c) {
 }
 
 // Exact sign of w_j d_k - d_j w_k for the wing w, with a double filter (error of the converted
-// inputs and the products is below 3e-15 of the magnitude sum; the cut is 1e-13).
+// inputs and the products is below 3e-15 of the magnitude sum; the cut is 1e-13). The inputs are
+// the wing's cached conversions (the same values mpq_get_d gives, converted once per analysis
+// instead of once per use).
 int cross_sign(const Wing& w, const Vec3Q& d, const Vec3d& dd, int j, int k) {
   const int aj = w.r.axis(j), ak = w.r.axis(k);
-  const double xj = (*w.x)[aj].get_d(), xa = (*w.a)[aj].get_d();
-  const double yk = (*w.x)[ak].get_d(), ya = (*w.a)[ak].get_d();
+  const double xj = (*w.xd)[aj], xa = (*w.ad)[aj];
+  const double yk = (*w.xd)[ak], ya = (*w.ad)[ak];
   const double wj = w.r.sign(j) * (xj - xa), wk = w.r.sign(k) * (yk - ya);
   const double val = wj * dd[k] - dd[j] * wk;
   const double mag = (std::fabs(xj) + std::fabs(xa)) * std::fabs(dd[k]) +
@@ -142,6 +152,14 @@ int cross_sign(const Wing& w, const Vec3Q& d, const Vec3d& dd, int j, int k) {
     if (val > 1e-13 * mag) return 1;
     if (val < -1e-13 * mag) return -1;
   }
+  // Exact: the signs of the two products w_j d_k and d_j w_k decide unless both are non-zero
+  // with the same sign (the filter fails mostly on exactly vanishing terms: wings and edges in
+  // iso-planes), so the rational difference is formed only then.
+  const int sj = cmp_sign((*w.x)[aj], (*w.a)[aj]) * w.r.sign(j);
+  const int sk = cmp_sign((*w.x)[ak], (*w.a)[ak]) * w.r.sign(k);
+  const int first = sj * sgn(d[k]), second = sgn(d[j]) * sk;
+  if (first == 0) return -second;
+  if (second == 0 || first != second) return first;
   Rational ej = (*w.x)[aj] - (*w.a)[aj];
   Rational ek = (*w.x)[ak] - (*w.a)[ak];
   if (w.r.sign(j) < 0) ej = -ej;
@@ -191,9 +209,20 @@ int third_vertex(const TetMesh& m, int f, int a, int b) {
   return -1;
 }
 
-bool non_seamless_on(const ParamAnalysis& pa, int f) { return pa.face_rotation[f] < 0; }
+bool non_seamless_on(const ParamAnalysis& pa, int f) {
+  return pa.face_rotation[f] < 0;
+}
 
-void classify_edge(const ParamMesh& pm, ParamAnalysis& pa, int e) {
+// Per-analysis state of classify_edge: the chart's double conversions (computed once from the
+// exact chart, never taken from ParamMesh::chart_d) and buffers reused across edges.
+struct EdgeScratch {
+  std::vector<Vec3d> chart_d;  // mpq_get_d of every chart coordinate, as pm.chart
+  std::vector<Wing> wings;
+  std::vector<Projected> proj;
+  EdgeFrame frame;
+};
+
+void classify_edge(const ParamMesh& pm, ParamAnalysis& pa, int e, EdgeScratch& scratch) {
   const TetMesh& m = pm.mesh;
   EdgeInfo& info = pa.edges[e];
   const auto tets = m.edge_tets(e);
@@ -226,14 +255,20 @@ void classify_edge(const ParamMesh& pm, ParamAnalysis& pa, int e) {
 
   // Rotations into the first tet's chart, and the holonomy.
   Rotation acc = Rotation::identity();
-  std::vector<Wing> wings;
-  wings.reserve(n + 1);
+  std::vector<Wing>& wings = scratch.wings;
+  wings.clear();
+  // Wing from chart corners (4 t + local index) of the third vertex and of the edge origin.
+  auto wing = [&](int t, int x, Rotation r) {
+    const std::size_t cx = 4 * static_cast<std::size_t>(t) + m.local_vertex(t, x);
+    const std::size_t ca = 4 * static_cast<std::size_t>(t) + m.local_vertex(t, a);
+    return Wing{&pm.chart[cx], &pm.chart[ca], &scratch.chart_d[cx], &scratch.chart_d[ca], r};
+  };
   const Vec3Q& a0 = pm.param_of(tets[0], a);
-  wings.push_back({&pm.param_of(tets[0], third_vertex(m, faces[0], a, b)), &a0, acc});
+  wings.push_back(wing(tets[0], third_vertex(m, faces[0], a, b), acc));
   for (int k = 0; k < n; ++k) {
     const int t = tets[k];
     const int f_exit = faces[(k + 1) % static_cast<int>(faces.size())];
-    wings.push_back({&pm.param_of(t, third_vertex(m, f_exit, a, b)), &pm.param_of(t, a), acc});
+    wings.push_back(wing(t, third_vertex(m, f_exit, a, b), acc));
     if (info.boundary && k + 1 == n) break;
     const int h = m.halfface_tet(2 * f_exit) == t ? 2 * f_exit : 2 * f_exit + 1;
     acc = acc * pa.rotation(h).inverse();
@@ -243,8 +278,9 @@ void classify_edge(const ParamMesh& pm, ParamAnalysis& pa, int e) {
   if (!decidable) {
     info.quarter_turns = 0;
   } else {
-    EdgeFrame ef;
-    ef.d = pm.param_of(tets[0], b) - a0;
+    EdgeFrame& ef = scratch.frame;  // reused: its rationals keep their limb storage
+    const Vec3Q& b0 = pm.param_of(tets[0], b);
+    for (int c = 0; c < 3; ++c) mpq_sub(ef.d[c].get_mpq_t(), b0[c].get_mpq_t(), a0[c].get_mpq_t());
     ef.dd = to_double(ef.d);
     ef.k = 0;
     for (int c = 1; c < 3; ++c) {
@@ -258,10 +294,12 @@ void classify_edge(const ParamMesh& pm, ParamAnalysis& pa, int e) {
     ef.k2 = (ef.k + 2) % 3;
     ef.sign_dk = sgn(ef.d[ef.k]);
     ef.axis_aligned = sgn(ef.d[ef.k1]) == 0 && sgn(ef.d[ef.k2]) == 0;
-    std::vector<Projected> proj(wings.size());
+    std::vector<Projected>& proj = scratch.proj;
+    proj.resize(wings.size());
     for (std::size_t i = 0; i < wings.size(); ++i) proj[i] = project(wings[i], ef);
     int q = 0;
-    for (std::size_t i = 0; i + 1 < proj.size(); ++i) q += (quadrant(proj[i + 1]) - quadrant(proj[i]) + 4) % 4;
+    for (std::size_t i = 0; i + 1 < proj.size(); ++i)
+      q += (quadrant(proj[i + 1]) - quadrant(proj[i]) + 4) % 4;
     bool exact_count;
     if (!info.boundary) {
       // Identity holonomy: the end wing is the start wing, Q = 4m. A quarter or half turn about
@@ -284,7 +322,21 @@ void classify_edge(const ParamMesh& pm, ParamAnalysis& pa, int e) {
           }
           return g;
         };
-        parallel = sgn(det3(ef.d, rotated(wings.front()), rotated(wings.back()))) == 0;
+        // Both end faces on the boundary, iso-planes of axes c0 (first chart) and c1 (last tet's
+        // chart) with the last wing's rotation taking c1 to c0: d, g0 and g1 all have a zero
+        // component c0, so the determinant vanishes exactly (the common case: both end faces in
+        // one boundary plane). Otherwise the exact determinant decides.
+        const int f0 = faces.front(), f1 = faces.back();
+        auto plane_axis = [&](int f, int t) {  // boundary_face_axis is in halfface_tet(2f)'s chart
+          return m.is_boundary_face(f) && m.halfface_tet(2 * f) == t ? pa.boundary_face_axis[f]
+                                                                     : -1;
+        };
+        const int c0 = plane_axis(f0, tets[0]), c1 = plane_axis(f1, tets[n - 1]);
+        if (c0 >= 0 && c1 >= 0 && wings.back().r.axis(c0) == c1) {
+          parallel = true;
+        } else {
+          parallel = sgn(det3(ef.d, rotated(wings.front()), rotated(wings.back()))) == 0;
+        }
       }
       exact_count = on_rays || parallel;
     }
@@ -368,8 +420,8 @@ ParamAnalysis analyze(const ParamMesh& pm, const AnalyzeOptions& options) {
     pa.param_sign[t] = static_cast<std::int8_t>(s);
     if (s == Sign::Negative) ++pa.inverted_tets;
     if (s == Sign::Zero) ++pa.degenerate_tets;
-    const Sign g = orient3d(m.position(tv[0]), m.position(tv[1]), m.position(tv[2]),
-                            m.position(tv[3]));
+    const Sign g =
+        orient3d(m.position(tv[0]), m.position(tv[1]), m.position(tv[2]), m.position(tv[3]));
     pa.geom_sign[t] = static_cast<std::int8_t>(g);
     if (g == Sign::Negative) ++pa.inverted_3d_tets;
     if (g == Sign::Zero) ++pa.degenerate_3d_tets;
@@ -414,8 +466,11 @@ ParamAnalysis analyze(const ParamMesh& pm, const AnalyzeOptions& options) {
 
   if (options.compute_singularities) {
     pa.edges.resize(m.n_edges());
+    EdgeScratch scratch;
+    scratch.chart_d.resize(pm.chart.size());
+    for (std::size_t i = 0; i < pm.chart.size(); ++i) scratch.chart_d[i] = to_double(pm.chart[i]);
     for (int e = 0; e < m.n_edges(); ++e) {
-      classify_edge(pm, pa, e);
+      classify_edge(pm, pa, e, scratch);
       if (pa.edges[e].singular) {
         pa.singular_edges.push_back(e);
         if (pa.edges[e].axis < 0) pa.unaligned_singular_edges.push_back(e);
