@@ -204,7 +204,7 @@ void check_cuboid(const ParamMesh& pm, const std::vector<char>& wall, Blocks& bl
 }  // namespace
 
 Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
-                       const FaceTransitions& tr) {
+                       const FaceTransitions& tr, bool check_cuboids) {
   const TetMesh& m = pm.mesh;
   const int n = m.n_tets();
   Blocks bl;
@@ -265,7 +265,7 @@ Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
     }
   }
   for (int b = 0; b < static_cast<int>(bl.blocks.size()); ++b) {
-    if (!bl.blocks[b].toroidal) check_cuboid(pm, wall, bl, b);
+    if (check_cuboids && !bl.blocks[b].toroidal) check_cuboid(pm, wall, bl, b);
   }
 
   // Self-adjacency across faces.

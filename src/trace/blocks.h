@@ -76,9 +76,10 @@ struct Blocks {
 /// the frame of its first tet); detects holonomy (toroidal), checks the cuboid property exactly
 /// (every wall face of the block on the bounding box, on the side its normal says, and the sum of
 /// exact tet volumes equal to the box volume) and detects self-adjacency across faces, edges and
-/// vertices.
+/// vertices. check_cuboids = false skips the cuboid check (BlockInfo::cuboid stays false, lo/hi
+/// unset) for callers that only read the partition, toroidality and self-adjacency.
 Blocks discover_blocks(const ParamMesh& pm, const std::vector<char>& wall,
-                       const FaceTransitions& tr);
+                       const FaceTransitions& tr, bool check_cuboids = true);
 
 /// Patch / arc / node structure of a wall configuration on an immutable mesh, with the
 /// reduction of mc.md §6.

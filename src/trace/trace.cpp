@@ -213,8 +213,10 @@ Result<TraceResult> trace_motorcycle_complex(const ParamMesh& input, const Trace
     if (!result.mesh.wall_face[f]) result.mesh.wall_distance[f] = 0;
   result.block = cx.block_ids();
   if (options.reduce) {
-    // Self-adjacency after reduction, from a fresh discovery on the final walls.
-    const Blocks fin = trace::discover_blocks(result.mesh, result.mesh.wall_face, snap.transitions);
+    // Self-adjacency after reduction, from a fresh discovery on the final walls (counts only:
+    // the cuboids are checked by validate_trace and the MC validator).
+    const Blocks fin = trace::discover_blocks(result.mesh, result.mesh.wall_face, snap.transitions,
+                                              /*check_cuboids=*/false);
     st.after_reduction.self_adjacent_blocks = fin.self_adjacent();
     st.after_reduction.toroidal_blocks = fin.toroidal();
   } else {
@@ -259,13 +261,27 @@ Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result, b
   const ParamAnalysis pa = analyze(pm);
   if (!pa.seamless()) return fail("refined map is not seamless", pa.non_seamless_faces);
   if (pa.inverted_tets + pa.degenerate_tets > 0) return fail("refined map has non-positive tets");
-  // Exact volume conservation and containment per input tet.
+  // Exact volume conservation and containment per input tet. An input tet with one refined tet
+  // whose four corner parameters are its own, in the same order, conserves its volume trivially
+  // (same determinant); every other one sums the exact volumes of its refined tets.
+  std::vector<int> children(input.mesh.n_tets(), 0);
+  for (int t = 0; t < m.n_tets(); ++t) {
+    const int o = result.input_tet[t];
+    if (o < 0 || o >= input.mesh.n_tets()) return fail("tet " + std::to_string(t) + " maps to no input tet", {t});
+    ++children[o];
+  }
+  std::vector<char> unchanged(input.mesh.n_tets(), 0);
   std::vector<Rational> vol(input.mesh.n_tets(), Rational(0));
   std::unordered_map<std::uint64_t, int> first_corner;
   for (int t = 0; t < m.n_tets(); ++t) {
     const int o = result.input_tet[t];
-    if (o < 0 || o >= input.mesh.n_tets()) return fail("tet " + std::to_string(t) + " maps to no input tet", {t});
-    vol[o] += det3(pm.param(t, 0), pm.param(t, 1), pm.param(t, 2), pm.param(t, 3));
+    bool same = children[o] == 1;
+    for (int i = 0; i < 4 && same; ++i) same = pm.param(t, i) == input.param(o, i);
+    if (same) {
+      unchanged[o] = 1;
+    } else {
+      vol[o] += det3(pm.param(t, 0), pm.param(t, 1), pm.param(t, 2), pm.param(t, 3));
+    }
     for (int i = 0; i < 4; ++i) {
       const Vec3Q& p = pm.param(t, i);
       // Each (input tet, vertex) pair is tested once; later corners must repeat its parameter.
@@ -288,6 +304,7 @@ Result<bool> validate_trace(const ParamMesh& input, const TraceResult& result, b
     }
   }
   for (int o = 0; o < input.mesh.n_tets(); ++o) {
+    if (unchanged[o]) continue;
     if (vol[o] != det3(input.param(o, 0), input.param(o, 1), input.param(o, 2), input.param(o, 3)))
       return fail("volume of input tet " + std::to_string(o) + " is not conserved", {o});
   }

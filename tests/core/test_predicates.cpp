@@ -8,7 +8,9 @@
 namespace hexquant {
 namespace {
 
-Vec3Q q(long a, long b, long c) { return {Rational(a), Rational(b), Rational(c)}; }
+Vec3Q q(long a, long b, long c) {
+  return {Rational(a), Rational(b), Rational(c)};
+}
 
 TEST(Predicates, ConventionOnTheUnitTet) {
   // minimal.hexex's first tet (0,0,0),(1,0,0),(0,1,0),(0,0,1) is positive.
@@ -30,13 +32,15 @@ TEST(Predicates, FilterAgreesWithExactEvaluation) {
     for (auto& v : p) v = {u(rng), u(rng), u(rng)};
     if (trial % 3 == 1) {  // d close to the plane of a, b, c
       const double s = u(rng) / 10, t = u(rng) / 10;
-      for (int k = 0; k < 3; ++k) p[3][k] = p[0][k] + s * (p[1][k] - p[0][k]) + t * (p[2][k] - p[0][k]);
+      for (int k = 0; k < 3; ++k)
+        p[3][k] = p[0][k] + s * (p[1][k] - p[0][k]) + t * (p[2][k] - p[0][k]);
       p[3][trial % 3] *= 1 + std::ldexp(1.0, -45);
     }
     if (trial % 3 == 2) {  // exactly coplanar on a grid of dyadics
       for (auto& v : p)
         for (int k = 0; k < 3; ++k) v[k] = std::round(v[k] * 8) / 8;
-      p[3] = {p[0][0] + p[1][0] - p[2][0], p[0][1] + p[1][1] - p[2][1], p[0][2] + p[1][2] - p[2][2]};
+      p[3] = {p[0][0] + p[1][0] - p[2][0], p[0][1] + p[1][1] - p[2][1],
+              p[0][2] + p[1][2] - p[2][2]};
     }
     Vec3Q e[4];
     for (int i = 0; i < 4; ++i) e[i] = {Rational(p[i][0]), Rational(p[i][1]), Rational(p[i][2])};
@@ -58,6 +62,50 @@ TEST(Predicates, RationalInputsBeyondDoublePrecision) {
   EXPECT_EQ(orient3d(a, b, c, d), Sign::Negative);
   d[2] = 0;
   EXPECT_EQ(orient3d(a, b, c, d), Sign::Zero);
+}
+
+// The integer evaluation of det3(a, b, c, d) (per-axis common denominators) against rational
+// arithmetic on the differences, det3(b - a, c - a, d - a): equal denominators, powers of two,
+// large coprime denominators, integers, zeros and negative values, and exactly degenerate tets.
+TEST(Predicates, Det3OfPointsEqualsRationalDeterminantOfDifferences) {
+  const unsigned seed = 4242;
+  std::mt19937_64 rng(seed);
+  const mpz_class big("340282366920938463463374607431768211507");  // an odd 129-bit number
+  auto coordinate = [&](int kind) {
+    const long n = static_cast<long>(rng() % 2001) - 1000;
+    switch (kind) {
+      case 0:
+        return Rational(n);
+      case 1:
+        return Rational(n, 7);
+      case 2:
+        return Rational(mpz_class(n), mpz_class(1) << static_cast<unsigned>(rng() % 60));
+      case 3:
+        return Rational(mpz_class(n) * big + 1, big + static_cast<long>(rng() % 1000));
+      default:
+        return Rational(n, static_cast<long>(rng() % 97) + 1);
+    }
+  };
+  int zeros = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    Vec3Q p[4];
+    for (auto& v : p)
+      for (int k = 0; k < 3; ++k) {
+        Rational x = coordinate(static_cast<int>(rng() % 5));
+        x.canonicalize();
+        v[k] = x;
+      }
+    if (trial % 4 == 3)  // exactly in the plane of p0, p1, p2
+      for (int k = 0; k < 3; ++k)
+        p[3][k] = p[0][k] + (p[1][k] - p[0][k]) / 3 + (p[2][k] - p[0][k]) * Rational(5, 2);
+    const Rational fast = det3(p[0], p[1], p[2], p[3]);
+    const Rational reference = det3(p[1] - p[0], p[2] - p[0], p[3] - p[0]);
+    ASSERT_EQ(fast, reference) << "seed " << seed << " trial " << trial;
+    ASSERT_EQ(mpz_class(gcd(fast.get_num(), fast.get_den())), 1)
+        << "not canonical, trial " << trial;
+    zeros += sgn(fast) == 0;
+  }
+  EXPECT_GE(zeros, 1000);
 }
 
 }  // namespace
