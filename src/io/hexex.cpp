@@ -136,6 +136,94 @@ bool parse_short_decimal(std::string_view t, Rational& out) {
   return true;
 }
 
+// 10^n for n <= 19 (one uint64 chunk of decimal digits).
+std::uint64_t pow10_u64(int n) {
+  std::uint64_t v = 1;
+  for (int i = 0; i < n; ++i) v *= 10;
+  return v;
+}
+
+/// Exact value of a long decimal "[-+]d[.d][e[-+]d]" (more digits than parse_short_decimal takes,
+/// as the exact decimal expansions of doubles that `--doubles` writes: 40-60 digits), canonical
+/// as parse_rational's: the digits are read in 19-digit chunks into an integer N, value =
+/// N 10^-f; the factors 2 of 10^f are cancelled by a shift and the factors 5 by one exact
+/// division when 5^f divides N (always for the expansion of a double: its value is dyadic),
+/// otherwise by the gcd. Limits far below parse_rational's (1000 digits, exponent +-1000) keep
+/// the result within its bounds; false: not such a token (the caller uses parse_rational).
+bool parse_long_decimal(std::string_view t, Rational& out) {
+  std::size_t p = 0;
+  const bool negative = !t.empty() && t[0] == '-';
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) p = 1;
+  mpz_ptr num = out.get_num_mpz_t();
+  mpz_set_ui(num, 0);
+  std::uint64_t chunk = 0;
+  int chunk_digits = 0, digits = 0;
+  long frac = 0;
+  bool any = false;
+  auto flush = [&] {
+    mpz_mul_ui(num, num, pow10_u64(chunk_digits));
+    mpz_add_ui(num, num, chunk);
+    chunk = 0;
+    chunk_digits = 0;
+  };
+  auto take = [&](bool fraction) {
+    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
+      any = true;
+      if (fraction) ++frac;
+      if (digits == 0 && t[p] == '0') continue;  // leading zeros
+      if (++digits > 1000) return false;
+      chunk = chunk * 10 + static_cast<unsigned>(t[p] - '0');
+      if (++chunk_digits == 19) flush();
+    }
+    return true;
+  };
+  if (!take(false)) return false;
+  if (p < t.size() && t[p] == '.') {
+    ++p;
+    if (!take(true)) return false;
+  }
+  if (!any) return false;
+  long exponent = 0;
+  if (p < t.size() && (t[p] == 'e' || t[p] == 'E')) {
+    ++p;
+    bool eneg = false;
+    if (p < t.size() && (t[p] == '-' || t[p] == '+')) eneg = t[p++] == '-';
+    const std::size_t e0 = p;
+    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
+      exponent = exponent * 10 + (t[p] - '0');
+      if (exponent > 1000) return false;
+    }
+    if (p == e0) return false;
+    if (eneg) exponent = -exponent;
+  }
+  if (p != t.size()) return false;
+  if (chunk_digits > 0) flush();
+  mpz_ptr den = out.get_den_mpz_t();
+  mpz_set_ui(den, 1);
+  if (mpz_sgn(num) == 0) return true;
+  const long scale = exponent - frac;  // value = N 10^scale
+  if (scale >= 0) {
+    mpz_class p10;
+    mpz_ui_pow_ui(p10.get_mpz_t(), 10, static_cast<unsigned long>(scale));
+    mpz_mul(num, num, p10.get_mpz_t());
+  } else {
+    const unsigned long f = static_cast<unsigned long>(-scale);
+    const unsigned long twos = std::min<unsigned long>(mpz_scan1(num, 0), f);
+    mpz_tdiv_q_2exp(num, num, twos);
+    mpz_class p5;
+    mpz_ui_pow_ui(p5.get_mpz_t(), 5, f);
+    if (mpz_divisible_p(num, p5.get_mpz_t())) {
+      mpz_divexact(num, num, p5.get_mpz_t());
+      mpz_mul_2exp(den, den, f - twos);  // num is odd unless f - twos == 0
+    } else {
+      mpz_mul_2exp(den, p5.get_mpz_t(), f - twos);
+      out.canonicalize();
+    }
+  }
+  if (negative) mpz_neg(num, num);
+  return true;
+}
+
 // The token as it appears in a message: at most 40 bytes, control bytes and bytes >= 0x80 as
 // \xHH, so a message is printable ASCII whatever the file contains.
 std::string quote(std::string_view t) {
@@ -212,7 +300,9 @@ class Parser {
       for (int k = 0; k < 12; ++k) {
         const std::string_view tk = tok_[4 + k];
         Rational& q = f.params[4 * t + k / 3][k % 3];
-        const ParseStatus s = parse_short_decimal(tk, q) ? ParseStatus::Ok : parse_rational(tk, q);
+        const ParseStatus s = tk.size() <= 40 && parse_short_decimal(tk, q) ? ParseStatus::Ok
+                              : tk.size() > 40 && parse_long_decimal(tk, q) ? ParseStatus::Ok
+                                                                            : parse_rational(tk, q);
         if (s != ParseStatus::Ok) {
           return fail("tet " + std::to_string(t) + ": parameter " + quote(tk) + ": " +
                       to_string(s));
