@@ -210,8 +210,13 @@ bool parse_long_decimal(std::string_view t, Rational& out) {
     const unsigned long f = static_cast<unsigned long>(-scale);
     const unsigned long twos = std::min<unsigned long>(mpz_scan1(num, 0), f);
     mpz_tdiv_q_2exp(num, num, twos);
-    mpz_class p5;
-    mpz_ui_pow_ui(p5.get_mpz_t(), 5, f);
+    // 5^f from a per-thread table (f <= 2000 here: the file's tokens share a few lengths).
+    thread_local std::vector<mpz_class> powers_of_5;
+    if (powers_of_5.size() <= f) {
+      for (unsigned long k = powers_of_5.size(); k <= f; ++k)
+        powers_of_5.push_back(k == 0 ? mpz_class(1) : mpz_class(powers_of_5[k - 1] * 5));
+    }
+    const mpz_class& p5 = powers_of_5[f];
     if (mpz_divisible_p(num, p5.get_mpz_t())) {
       mpz_divexact(num, num, p5.get_mpz_t());
       mpz_mul_2exp(den, den, f - twos);  // num is odd unless f - twos == 0
@@ -265,8 +270,7 @@ class Parser {
     if (!count("the number of vertices", nv)) return err_;
     f.positions.reserve(reservation(nv, lines_.remaining(), kMinVertexLine));
     for (int v = 0; v < nv; ++v) {
-      if (!expect_line("vertex " + std::to_string(v + 1) + " of " + std::to_string(nv), 3, 3))
-        return err_;
+      if (!expect_line({"vertex", v + 1, nv}, 3, 3)) return err_;
       f.positions.emplace_back();
       for (int k = 0; k < 3; ++k) {
         const ParseStatus s = parse_double(tok_[k], f.positions[v][k]);
@@ -282,7 +286,7 @@ class Parser {
     f.params.reserve(4 * tets_bound);
     f.tet_lines.reserve(tets_bound);
     for (int t = 0; t < nt; ++t) {
-      if (!expect_line("tet " + std::to_string(t + 1) + " of " + std::to_string(nt), 16, 16,
+      if (!expect_line({"tet", t + 1, nt}, 16, 16,
                        "4 vertex indices and 12 parameters"))
         return err_;
       f.tets.emplace_back();
@@ -322,7 +326,7 @@ class Parser {
       f.walls.reserve(walls_bound);
       f.wall_lines.reserve(walls_bound);
       for (int w = 0; w < nw; ++w) {
-        if (!expect_line("wall facet " + std::to_string(w + 1) + " of " + std::to_string(nw), 4, 4,
+        if (!expect_line({"wall facet", w + 1, nw}, 4, 4,
                          "3 vertex indices and a distance"))
           return err_;
         f.walls.emplace_back();
@@ -353,7 +357,7 @@ class Parser {
     f.feature_edge_lines.reserve(fm.edges.capacity());
     f.feature_face_lines.reserve(fm.faces.capacity());
     for (int i = 0; i < nfv; ++i) {
-      if (!expect_line("feature vertex " + std::to_string(i + 1) + " of " + std::to_string(nfv), 1,
+      if (!expect_line({"feature vertex", i + 1, nfv}, 1,
                        1, "a vertex index"))
         return err_;
       f.feature_vertex_lines.push_back(lines_.line());
@@ -361,7 +365,7 @@ class Parser {
       if (!index(tok_[0], nv, "feature vertex", fm.vertices[i])) return err_;
     }
     for (int i = 0; i < nfe; ++i) {
-      if (!expect_line("feature edge " + std::to_string(i + 1) + " of " + std::to_string(nfe), 2, 2,
+      if (!expect_line({"feature edge", i + 1, nfe}, 2, 2,
                        "2 vertex indices"))
         return err_;
       f.feature_edge_lines.push_back(lines_.line());
@@ -372,7 +376,7 @@ class Parser {
       if (fm.edges[i][0] == fm.edges[i][1]) return fail("feature edge repeats its vertex");
     }
     for (int i = 0; i < nff; ++i) {
-      if (!expect_line("feature face " + std::to_string(i + 1) + " of " + std::to_string(nff), 3, 3,
+      if (!expect_line({"feature face", i + 1, nff}, 3, 3,
                        "3 vertex indices"))
         return err_;
       f.feature_face_lines.push_back(lines_.line());
@@ -421,16 +425,26 @@ class Parser {
     return parse_count(tok_[0], what, out);
   }
 
-  bool expect_line(const std::string& what, int min_tokens, int max_tokens,
-                   const std::string& content = "3 coordinates") {
+  // "<kind> <index> of <count>", built only for a message (not once per line).
+  struct Entry {
+    const char* kind;
+    int index, count;
+    std::string text() const {
+      return std::string(kind) + " " + std::to_string(index) + " of " + std::to_string(count);
+    }
+  };
+
+  bool expect_line(const Entry& entry, int min_tokens, int max_tokens,
+                   const char* content = "3 coordinates") {
+    const auto what = [&] { return entry.text(); };
     std::string_view line;
     if (!lines_.next(line)) {
-      fail("expected " + what + ", found end of file (the count announced more entries)");
+      fail("expected " + what() + ", found end of file (the count announced more entries)");
       return false;
     }
     const int n = split(line, tok_);
     if (n < min_tokens || n > max_tokens) {
-      fail(what + ": expected " + content + ", found " + std::to_string(n) + " tokens");
+      fail(what() + ": expected " + content + ", found " + std::to_string(n) + " tokens");
       return false;
     }
     return true;
