@@ -62,7 +62,8 @@ int split(std::string_view line, std::vector<std::string_view>& tokens) {
 __extension__ typedef unsigned __int128 UInt128;
 
 void set_mpz_u128(mpz_ptr z, UInt128 v) {
-  const std::uint64_t limbs[2] = {static_cast<std::uint64_t>(v), static_cast<std::uint64_t>(v >> 64)};
+  const std::uint64_t limbs[2] = {static_cast<std::uint64_t>(v),
+                                  static_cast<std::uint64_t>(v >> 64)};
   mpz_import(z, 2, -1, sizeof(std::uint64_t), 0, 0, limbs);
 }
 
@@ -286,8 +287,7 @@ class Parser {
     f.params.reserve(4 * tets_bound);
     f.tet_lines.reserve(tets_bound);
     for (int t = 0; t < nt; ++t) {
-      if (!expect_line({"tet", t + 1, nt}, 16, 16,
-                       "4 vertex indices and 12 parameters"))
+      if (!expect_line({"tet", t + 1, nt}, 16, 16, "4 vertex indices and 12 parameters"))
         return err_;
       f.tets.emplace_back();
       f.params.resize(f.params.size() + 4);
@@ -326,8 +326,7 @@ class Parser {
       f.walls.reserve(walls_bound);
       f.wall_lines.reserve(walls_bound);
       for (int w = 0; w < nw; ++w) {
-        if (!expect_line({"wall facet", w + 1, nw}, 4, 4,
-                         "3 vertex indices and a distance"))
+        if (!expect_line({"wall facet", w + 1, nw}, 4, 4, "3 vertex indices and a distance"))
           return err_;
         f.walls.emplace_back();
         f.wall_lines.push_back(lines_.line());
@@ -357,17 +356,13 @@ class Parser {
     f.feature_edge_lines.reserve(fm.edges.capacity());
     f.feature_face_lines.reserve(fm.faces.capacity());
     for (int i = 0; i < nfv; ++i) {
-      if (!expect_line({"feature vertex", i + 1, nfv}, 1,
-                       1, "a vertex index"))
-        return err_;
+      if (!expect_line({"feature vertex", i + 1, nfv}, 1, 1, "a vertex index")) return err_;
       f.feature_vertex_lines.push_back(lines_.line());
       fm.vertices.emplace_back();
       if (!index(tok_[0], nv, "feature vertex", fm.vertices[i])) return err_;
     }
     for (int i = 0; i < nfe; ++i) {
-      if (!expect_line({"feature edge", i + 1, nfe}, 2, 2,
-                       "2 vertex indices"))
-        return err_;
+      if (!expect_line({"feature edge", i + 1, nfe}, 2, 2, "2 vertex indices")) return err_;
       f.feature_edge_lines.push_back(lines_.line());
       fm.edges.emplace_back();
       if (!index(tok_[0], nv, "feature edge vertex", fm.edges[i][0]) ||
@@ -376,9 +371,7 @@ class Parser {
       if (fm.edges[i][0] == fm.edges[i][1]) return fail("feature edge repeats its vertex");
     }
     for (int i = 0; i < nff; ++i) {
-      if (!expect_line({"feature face", i + 1, nff}, 3, 3,
-                       "3 vertex indices"))
-        return err_;
+      if (!expect_line({"feature face", i + 1, nff}, 3, 3, "3 vertex indices")) return err_;
       f.feature_face_lines.push_back(lines_.line());
       fm.faces.emplace_back();
       if (!triple(nv, "feature face", fm.faces[i])) return err_;
