@@ -62,7 +62,8 @@ int split(std::string_view line, std::vector<std::string_view>& tokens) {
 __extension__ typedef unsigned __int128 UInt128;
 
 void set_mpz_u128(mpz_ptr z, UInt128 v) {
-  const std::uint64_t limbs[2] = {static_cast<std::uint64_t>(v), static_cast<std::uint64_t>(v >> 64)};
+  const std::uint64_t limbs[2] = {static_cast<std::uint64_t>(v),
+                                  static_cast<std::uint64_t>(v >> 64)};
   mpz_import(z, 2, -1, sizeof(std::uint64_t), 0, 0, limbs);
 }
 
@@ -136,6 +137,99 @@ bool parse_short_decimal(std::string_view t, Rational& out) {
   return true;
 }
 
+// 10^n for n <= 19 (one uint64 chunk of decimal digits).
+std::uint64_t pow10_u64(int n) {
+  std::uint64_t v = 1;
+  for (int i = 0; i < n; ++i) v *= 10;
+  return v;
+}
+
+/// Exact value of a long decimal "[-+]d[.d][e[-+]d]" (more digits than parse_short_decimal takes,
+/// as the exact decimal expansions of doubles that `--doubles` writes: 40-60 digits), canonical
+/// as parse_rational's: the digits are read in 19-digit chunks into an integer N, value =
+/// N 10^-f; the factors 2 of 10^f are cancelled by a shift and the factors 5 by one exact
+/// division when 5^f divides N (always for the expansion of a double: its value is dyadic),
+/// otherwise by the gcd. Limits far below parse_rational's (1000 digits, exponent +-1000) keep
+/// the result within its bounds; false: not such a token (the caller uses parse_rational).
+bool parse_long_decimal(std::string_view t, Rational& out) {
+  std::size_t p = 0;
+  const bool negative = !t.empty() && t[0] == '-';
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) p = 1;
+  mpz_ptr num = out.get_num_mpz_t();
+  mpz_set_ui(num, 0);
+  std::uint64_t chunk = 0;
+  int chunk_digits = 0, digits = 0;
+  long frac = 0;
+  bool any = false;
+  auto flush = [&] {
+    mpz_mul_ui(num, num, pow10_u64(chunk_digits));
+    mpz_add_ui(num, num, chunk);
+    chunk = 0;
+    chunk_digits = 0;
+  };
+  auto take = [&](bool fraction) {
+    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
+      any = true;
+      if (fraction) ++frac;
+      if (digits == 0 && t[p] == '0') continue;  // leading zeros
+      if (++digits > 1000) return false;
+      chunk = chunk * 10 + static_cast<unsigned>(t[p] - '0');
+      if (++chunk_digits == 19) flush();
+    }
+    return true;
+  };
+  if (!take(false)) return false;
+  if (p < t.size() && t[p] == '.') {
+    ++p;
+    if (!take(true)) return false;
+  }
+  if (!any) return false;
+  long exponent = 0;
+  if (p < t.size() && (t[p] == 'e' || t[p] == 'E')) {
+    ++p;
+    bool eneg = false;
+    if (p < t.size() && (t[p] == '-' || t[p] == '+')) eneg = t[p++] == '-';
+    const std::size_t e0 = p;
+    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
+      exponent = exponent * 10 + (t[p] - '0');
+      if (exponent > 1000) return false;
+    }
+    if (p == e0) return false;
+    if (eneg) exponent = -exponent;
+  }
+  if (p != t.size()) return false;
+  if (chunk_digits > 0) flush();
+  mpz_ptr den = out.get_den_mpz_t();
+  mpz_set_ui(den, 1);
+  if (mpz_sgn(num) == 0) return true;
+  const long scale = exponent - frac;  // value = N 10^scale
+  if (scale >= 0) {
+    mpz_class p10;
+    mpz_ui_pow_ui(p10.get_mpz_t(), 10, static_cast<unsigned long>(scale));
+    mpz_mul(num, num, p10.get_mpz_t());
+  } else {
+    const unsigned long f = static_cast<unsigned long>(-scale);
+    const unsigned long twos = std::min<unsigned long>(mpz_scan1(num, 0), f);
+    mpz_tdiv_q_2exp(num, num, twos);
+    // 5^f from a per-thread table (f <= 2000 here: the file's tokens share a few lengths).
+    thread_local std::vector<mpz_class> powers_of_5;
+    if (powers_of_5.size() <= f) {
+      for (unsigned long k = powers_of_5.size(); k <= f; ++k)
+        powers_of_5.push_back(k == 0 ? mpz_class(1) : mpz_class(powers_of_5[k - 1] * 5));
+    }
+    const mpz_class& p5 = powers_of_5[f];
+    if (mpz_divisible_p(num, p5.get_mpz_t())) {
+      mpz_divexact(num, num, p5.get_mpz_t());
+      mpz_mul_2exp(den, den, f - twos);  // num is odd unless f - twos == 0
+    } else {
+      mpz_mul_2exp(den, p5.get_mpz_t(), f - twos);
+      out.canonicalize();
+    }
+  }
+  if (negative) mpz_neg(num, num);
+  return true;
+}
+
 // The token as it appears in a message: at most 40 bytes, control bytes and bytes >= 0x80 as
 // \xHH, so a message is printable ASCII whatever the file contains.
 std::string quote(std::string_view t) {
@@ -177,8 +271,7 @@ class Parser {
     if (!count("the number of vertices", nv)) return err_;
     f.positions.reserve(reservation(nv, lines_.remaining(), kMinVertexLine));
     for (int v = 0; v < nv; ++v) {
-      if (!expect_line("vertex " + std::to_string(v + 1) + " of " + std::to_string(nv), 3, 3))
-        return err_;
+      if (!expect_line({"vertex", v + 1, nv}, 3, 3)) return err_;
       f.positions.emplace_back();
       for (int k = 0; k < 3; ++k) {
         const ParseStatus s = parse_double(tok_[k], f.positions[v][k]);
@@ -194,8 +287,7 @@ class Parser {
     f.params.reserve(4 * tets_bound);
     f.tet_lines.reserve(tets_bound);
     for (int t = 0; t < nt; ++t) {
-      if (!expect_line("tet " + std::to_string(t + 1) + " of " + std::to_string(nt), 16, 16,
-                       "4 vertex indices and 12 parameters"))
+      if (!expect_line({"tet", t + 1, nt}, 16, 16, "4 vertex indices and 12 parameters"))
         return err_;
       f.tets.emplace_back();
       f.params.resize(f.params.size() + 4);
@@ -212,7 +304,9 @@ class Parser {
       for (int k = 0; k < 12; ++k) {
         const std::string_view tk = tok_[4 + k];
         Rational& q = f.params[4 * t + k / 3][k % 3];
-        const ParseStatus s = parse_short_decimal(tk, q) ? ParseStatus::Ok : parse_rational(tk, q);
+        const ParseStatus s = tk.size() <= 40 && parse_short_decimal(tk, q) ? ParseStatus::Ok
+                              : tk.size() > 40 && parse_long_decimal(tk, q) ? ParseStatus::Ok
+                                                                            : parse_rational(tk, q);
         if (s != ParseStatus::Ok) {
           return fail("tet " + std::to_string(t) + ": parameter " + quote(tk) + ": " +
                       to_string(s));
@@ -232,8 +326,7 @@ class Parser {
       f.walls.reserve(walls_bound);
       f.wall_lines.reserve(walls_bound);
       for (int w = 0; w < nw; ++w) {
-        if (!expect_line("wall facet " + std::to_string(w + 1) + " of " + std::to_string(nw), 4, 4,
-                         "3 vertex indices and a distance"))
+        if (!expect_line({"wall facet", w + 1, nw}, 4, 4, "3 vertex indices and a distance"))
           return err_;
         f.walls.emplace_back();
         f.wall_lines.push_back(lines_.line());
@@ -263,17 +356,13 @@ class Parser {
     f.feature_edge_lines.reserve(fm.edges.capacity());
     f.feature_face_lines.reserve(fm.faces.capacity());
     for (int i = 0; i < nfv; ++i) {
-      if (!expect_line("feature vertex " + std::to_string(i + 1) + " of " + std::to_string(nfv), 1,
-                       1, "a vertex index"))
-        return err_;
+      if (!expect_line({"feature vertex", i + 1, nfv}, 1, 1, "a vertex index")) return err_;
       f.feature_vertex_lines.push_back(lines_.line());
       fm.vertices.emplace_back();
       if (!index(tok_[0], nv, "feature vertex", fm.vertices[i])) return err_;
     }
     for (int i = 0; i < nfe; ++i) {
-      if (!expect_line("feature edge " + std::to_string(i + 1) + " of " + std::to_string(nfe), 2, 2,
-                       "2 vertex indices"))
-        return err_;
+      if (!expect_line({"feature edge", i + 1, nfe}, 2, 2, "2 vertex indices")) return err_;
       f.feature_edge_lines.push_back(lines_.line());
       fm.edges.emplace_back();
       if (!index(tok_[0], nv, "feature edge vertex", fm.edges[i][0]) ||
@@ -282,9 +371,7 @@ class Parser {
       if (fm.edges[i][0] == fm.edges[i][1]) return fail("feature edge repeats its vertex");
     }
     for (int i = 0; i < nff; ++i) {
-      if (!expect_line("feature face " + std::to_string(i + 1) + " of " + std::to_string(nff), 3, 3,
-                       "3 vertex indices"))
-        return err_;
+      if (!expect_line({"feature face", i + 1, nff}, 3, 3, "3 vertex indices")) return err_;
       f.feature_face_lines.push_back(lines_.line());
       fm.faces.emplace_back();
       if (!triple(nv, "feature face", fm.faces[i])) return err_;
@@ -331,16 +418,26 @@ class Parser {
     return parse_count(tok_[0], what, out);
   }
 
-  bool expect_line(const std::string& what, int min_tokens, int max_tokens,
-                   const std::string& content = "3 coordinates") {
+  // "<kind> <index> of <count>", built only for a message (not once per line).
+  struct Entry {
+    const char* kind;
+    int index, count;
+    std::string text() const {
+      return std::string(kind) + " " + std::to_string(index) + " of " + std::to_string(count);
+    }
+  };
+
+  bool expect_line(const Entry& entry, int min_tokens, int max_tokens,
+                   const char* content = "3 coordinates") {
+    const auto what = [&] { return entry.text(); };
     std::string_view line;
     if (!lines_.next(line)) {
-      fail("expected " + what + ", found end of file (the count announced more entries)");
+      fail("expected " + what() + ", found end of file (the count announced more entries)");
       return false;
     }
     const int n = split(line, tok_);
     if (n < min_tokens || n > max_tokens) {
-      fail(what + ": expected " + content + ", found " + std::to_string(n) + " tokens");
+      fail(what() + ": expected " + content + ", found " + std::to_string(n) + " tokens");
       return false;
     }
     return true;
