@@ -4,7 +4,9 @@
 // monotone energy per eps, no re-inversion once untangled, determinism, and the reporting of
 // forced and infeasible (stalled) simplices.
 #include <gtest/gtest.h>
+
 #include <tbb/global_control.h>
+#include <algorithm>
 
 #include <Eigen/Dense>
 #include <chrono>
@@ -286,7 +288,7 @@ TEST(Untangle, ACallersBudgetStopsTheRun) {
 }
 
 // time_limit_seconds is a CPU-time budget: waiting (here a should_stop callback that sleeps
-// 20 ms before every Newton step, as a loaded machine would make the run wait) does not use it
+// before every Newton step, as a loaded machine would make the run wait) does not use it
 // up, so the run ends the way it would on an idle machine although its wall time exceeds the
 // limit many times. A limit the run's own work exceeds still stops it ("time limit").
 TEST(Untangle, TheTimeLimitIsCpuTimeNotWallTime) {
@@ -304,11 +306,14 @@ TEST(Untangle, TheTimeLimitIsCpuTimeNotWallTime) {
   std::vector<double> free_run = start();
   const UntangleReport unlimited = untangle(s, map, free_run, UntangleOptions{});
   ASSERT_EQ(unlimited.stop_reason, "untangled+converged");
+  // The limit leaves the run's own work 4x room (whatever the build: Release or ASan), and the
+  // waits add up to about 3x the limit, so only a wall-clock budget would stop the run.
   UntangleOptions o;
-  o.time_limit_seconds = 0.1;
-  ASSERT_LT(unlimited.cpu_seconds, 0.5 * o.time_limit_seconds) << "the problem must be cheap";
-  o.should_stop = [] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  o.time_limit_seconds = std::max(0.1, 4 * unlimited.cpu_seconds);
+  const std::chrono::duration<double> wait(3 * o.time_limit_seconds /
+                                           std::max(1, unlimited.newton_iterations));
+  o.should_stop = [wait] {
+    std::this_thread::sleep_for(wait);
     return false;
   };
   std::vector<double> y = start();
