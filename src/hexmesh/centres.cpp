@@ -85,6 +85,21 @@ bool deepest_point(const std::vector<HalfSpace>& hs, const Vec3d& lo, const Vec3
   return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
 }
 
+/// Moves `point` to the LP's deepest point if that strictly lowers the exact count `bad()` of
+/// the non-positive tets it touches; otherwise leaves it.
+template <class Count>
+bool move_if_fewer(Vec3d& point, const std::vector<HalfSpace>& hs, const Vec3d& lo, const Vec3d& hi,
+                   Count&& bad) {
+  Vec3d x;
+  if (!deepest_point(hs, lo, hi, x)) return false;
+  const int before = bad();
+  const Vec3d old = point;
+  point = x;
+  if (bad() < before) return true;
+  point = old;
+  return false;
+}
+
 void grow_box(Vec3d& lo, Vec3d& hi, const Vec3d& p) {
   for (int k = 0; k < 3; ++k) {
     lo[k] = std::min(lo[k], p[k]);
@@ -104,14 +119,7 @@ bool move_cell_centre(const Split& s, int h) {
       add_half_space(hs, cross(d - a, s.corner(h, f, i + 1) - a), a);
     }
   }
-  Vec3d x;
-  if (!deepest_point(hs, lo, hi, x)) return false;
-  const int before = s.bad_in_hex(h);
-  const Vec3d old = s.c.cell[h];
-  s.c.cell[h] = x;
-  if (s.bad_in_hex(h) < before) return true;
-  s.c.cell[h] = old;
-  return false;
+  return move_if_fewer(s.c.cell[h], hs, lo, hi, [&] { return s.bad_in_hex(h); });
 }
 
 // orient3d(a, b, c, x) = (x - a) . ((b - a) x (c - a)): affine in the face centre x, with the
@@ -128,14 +136,7 @@ bool move_face_centre(const Split& s, int q) {
       add_half_space(hs, cross(s.corner(h, f, i + 1) - a, s.c.cell[h] - a), a);
     }
   }
-  Vec3d x;
-  if (!deepest_point(hs, lo, hi, x)) return false;
-  const int before = s.bad_at_quad(q);
-  const Vec3d old = s.c.face[q];
-  s.c.face[q] = x;
-  if (s.bad_at_quad(q) < before) return true;
-  s.c.face[q] = old;
-  return false;
+  return move_if_fewer(s.c.face[q], hs, lo, hi, [&] { return s.bad_at_quad(q); });
 }
 
 }  // namespace

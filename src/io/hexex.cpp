@@ -67,6 +67,34 @@ void set_mpz_u128(mpz_ptr z, UInt128 v) {
   mpz_import(z, 2, -1, sizeof(std::uint64_t), 0, 0, limbs);
 }
 
+/// The shape both decimal readers share after the sign: digits [. digits] [e [+-] digits] up to the
+/// end of the token, the exponent at most 1000 in magnitude; take(fraction) consumes one run of
+/// digits (false: too many) and sets `any`. False: not that shape.
+template <class Take>
+bool read_decimal_shape(std::string_view t, std::size_t& p, Take&& take, const bool& any,
+                        long& exponent) {
+  if (!take(false)) return false;
+  if (p < t.size() && t[p] == '.') {
+    ++p;
+    if (!take(true)) return false;
+  }
+  if (!any) return false;
+  exponent = 0;
+  if (p < t.size() && (t[p] == 'e' || t[p] == 'E')) {
+    ++p;
+    bool eneg = false;
+    if (p < t.size() && (t[p] == '-' || t[p] == '+')) eneg = t[p++] == '-';
+    const std::size_t e0 = p;
+    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
+      exponent = exponent * 10 + (t[p] - '0');
+      if (exponent > 1000) return false;
+    }
+    if (p == e0) return false;
+    if (eneg) exponent = -exponent;
+  }
+  return p == t.size();
+}
+
 /// Exact value of a short decimal "[-]d[.d][e[-]d]" (at most 38 significant digits, the scaled
 /// numerator and 10^k below 10^38) without building strings or powers in GMP: numerator and
 /// denominator in 128 bits, reduced by their common factors 2 and 5 (the only primes of 10^k),
@@ -92,27 +120,9 @@ bool parse_short_decimal(std::string_view t, Rational& out) {
     }
     return true;
   };
-  if (!take(false)) return false;
-  if (p < t.size() && t[p] == '.') {
-    ++p;
-    if (!take(true)) return false;
-  }
-  if (!any) return false;
-  int exponent = 0;
-  if (p < t.size() && (t[p] == 'e' || t[p] == 'E')) {
-    ++p;
-    bool eneg = false;
-    if (p < t.size() && (t[p] == '-' || t[p] == '+')) eneg = t[p++] == '-';
-    const std::size_t e0 = p;
-    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
-      exponent = exponent * 10 + (t[p] - '0');
-      if (exponent > 1000) return false;
-    }
-    if (p == e0) return false;
-    if (eneg) exponent = -exponent;
-  }
-  if (p != t.size()) return false;
-  int scale = exponent - frac;  // value = num * 10^scale
+  long exponent = 0;
+  if (!read_decimal_shape(t, p, take, any, exponent)) return false;
+  int scale = static_cast<int>(exponent) - frac;  // value = num * 10^scale
   UInt128 den = 1;
   if (num == 0) scale = 0;
   for (; scale > 0; --scale) {
@@ -178,26 +188,8 @@ bool parse_long_decimal(std::string_view t, Rational& out) {
     }
     return true;
   };
-  if (!take(false)) return false;
-  if (p < t.size() && t[p] == '.') {
-    ++p;
-    if (!take(true)) return false;
-  }
-  if (!any) return false;
   long exponent = 0;
-  if (p < t.size() && (t[p] == 'e' || t[p] == 'E')) {
-    ++p;
-    bool eneg = false;
-    if (p < t.size() && (t[p] == '-' || t[p] == '+')) eneg = t[p++] == '-';
-    const std::size_t e0 = p;
-    for (; p < t.size() && t[p] >= '0' && t[p] <= '9'; ++p) {
-      exponent = exponent * 10 + (t[p] - '0');
-      if (exponent > 1000) return false;
-    }
-    if (p == e0) return false;
-    if (eneg) exponent = -exponent;
-  }
-  if (p != t.size()) return false;
+  if (!read_decimal_shape(t, p, take, any, exponent)) return false;
   if (chunk_digits > 0) flush();
   mpz_ptr den = out.get_den_mpz_t();
   mpz_set_ui(den, 1);
